@@ -121,3 +121,19 @@ def test_kinematics_diagnostics_from_text():
                     "  drive arm = 500rpm }\n}\n")
     assert _codes(drive).get("drive-mismatch") == "error"
     assert _codes(PLANETARY).get("redundant-constraints") == "note"
+
+
+def test_drives_of_a_later_block_are_flagged_not_dropped_silently():
+    body = PLANETARY.split("analyze")[0]
+    two = body + ("    analyze { input sun  output arm  held annulus  drive sun = 1000rpm }\n"
+                  "    analyze { input arm  output sun  held annulus  drive arm = 500rpm }\n}\n")
+    result = analyze(two)
+    (warning,) = [d for d in result.diagnostics if d.code == "drives-ignored"]
+    assert warning.severity.value == "warning" and warning.labels
+    # the first block's drive is the one evaluated: the sun at 1000 rpm, the arm at
+    # 1000 * 30/(30 + 72) rpm by Willis with the annulus held (Eq. 1.23c)
+    speeds = {m.body: m.speed for m in result.train().motions}
+    rpm = sympy.Rational(1000) * 2 * sympy.pi / 60
+    assert sympy.simplify(speeds["arm"] - rpm * sympy.Rational(30, 102)) == 0
+    one = body + "    analyze { input sun  output arm  held annulus  drive sun = 1000rpm }\n}\n"
+    assert "drives-ignored" not in _codes(one)

@@ -149,13 +149,14 @@ def analyze_train(train: Train, budget: TrainBudget | None = None) -> TrainAnaly
                 engine.symbolic, s.name, s.engaged, inp, out))   # type: ignore[arg-type]
             if found is not None:
                 ta.torque_relations.append(found)
-    for block in train.analyses:
-        if block.drives:
-            moving, drive_diags = budget.run("the drives", lambda b=block: motions(engine.symbolic, exact, b),
-                                             default=([], []))
-            ta.motions.extend(moving)
-            ta.diagnostics.extend(drive_diags)
-            break
+    driven = [block for block in train.analyses if block.drives]
+    if driven:
+        block = driven[0]
+        moving, drive_diags = budget.run("the drives", lambda: motions(engine.symbolic, exact, block),
+                                         default=([], []))
+        ta.motions.extend(moving)
+        ta.diagnostics.extend(drive_diags)
+        ta.diagnostics.extend(_later_drives(driven))
     if ta.speeds:
         ta.instant_centers, ta.pitch_points, notes = budget.run(
             "the instant centres", lambda: _instant_centres(engine, first, ta), default=([], [], []))
@@ -243,3 +244,17 @@ def _ic_speeds(engine: Engine, block: Analysis | None, ta: TrainAnalysis) -> dic
         except KinematicsError:
             pass
     return ta.speeds
+
+
+def _later_drives(driven: list[Analysis]) -> list[dg.Diagnostic]:
+    """A train reports one set of drives (the `drives` table and JSON array); drives in a
+    later `analyze` block would otherwise vanish without a word."""
+    first = driven[0].drives[0]
+    return [dg.warning("drives-ignored",
+                       "the `drive` lines of this block are not evaluated: a train's drives "
+                       "come from its first `analyze` block that has any",
+                       block.drives[0].span,
+                       labels=[dg.Label(first.span, "the drives evaluated")],
+                       help="put every `drive` line in one `analyze` block, or split the "
+                            "cases into trains of their own")
+            for block in driven[1:]]
