@@ -40,7 +40,7 @@ PLACE_MM = 1e-6
 # examples the CAD diagnostics refuse (mapping.cad_diagnostics, refusals.layout_diagnostics:
 # what both `gearlang cad` and `gearlang codegen` refuse), with the reason;
 # test_codegen_refuses_what_cad_refuses checks that they are refused, for that reason only
-REFUSED = {"examples/seed/noncircular.gear": "cad-noncircular"}
+REFUSED: dict[str, str] = {}   # noncircular.gear is built since the noncircular branch
 # stdlib components whose `// example:` train the CAD commands refuse, and why
 REFUSED_COMPONENTS = {"stdlib/differential/bevel_differential.gear": "cad-unsupported-mesh"}
 EXAMPLES = [str(p.relative_to(ROOT)) for p in sorted((ROOT / "examples").rglob("*.gear"))]

@@ -1,6 +1,6 @@
 """Every example builds and exports (issue 5, "done when"): each train of examples/ passes
 the CAD refusals, builds valid closed solids, and writes STEP, STL and glTF; the ones the
-CAD room does not build (noncircular gears) are refused with their documented code.
+CAD room does not build (none at present) are refused with their documented code.
 The OCCT mesh check of every example is `python benchmarks/cad_examples.py` (minutes)."""
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from gearlang.cad.verify import check_solid  # noqa: E402
 from gearlang.frontend import compile_file  # noqa: E402
 
 FILES = gear_files(EXAMPLES)
-NOT_BUILT = {"noncircular.gear": "cad-noncircular"}   # documented in docs/errors/cad.md
+NOT_BUILT: dict[str, str] = {}   # file name -> the code that refuses it (docs/errors/cad.md)
 
 
 @pytest.mark.parametrize("path", FILES, ids=ids(FILES))

@@ -107,6 +107,12 @@ def gear_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, t
         shape = cache.solids[key]
         shape = placed(shape, x, y, gear_height(layout, p, gear), p.phase[gear] + turn)
         return shape if p.tilt is None else tilted(shape, x, y, *p.tilt)
+    if gear in layout.noncircular:
+        from gearlang.cad.noncircular import noncircular_solid
+        key = layout.noncircular[gear]
+        if key not in cache.solids:
+            cache.solids[key] = noncircular_solid(key)
+        return placed(cache.solids[key], x, y, p.z[gear], p.phase[gear] + turn)
     if layout.train.gears[gear].kind is GearKind.RACK:
         return placed(rack_solid(spec, layout, gear), x, y, p.z[gear], 0.0)
     return placed(cache.gear(spec, gear), x, y, p.z[gear], p.phase[gear] + turn)

@@ -1,6 +1,6 @@
 """`gearlang cad --check`: every solid valid and closed; every meshing pair free of
 interference and touching (zero backlash) or apart by half the normal backlash (centred
-backlash), at several input angles across one tooth pitch.
+backlash), at several input angles across one tooth pitch (a noncircular pair: across a whole turn).
 
 Backlash measure: the mesh's `backlash` j_t is circumferential on the operating pitch
 circle; with the pair centred in it, each flank pair is apart by j_t cos(alpha_wt)
@@ -73,7 +73,7 @@ def check_pair(layout: Layout, pair: PairFigures, ia: str, ib: str, angle: float
     sa, sb = layout.specs[pair.a], layout.specs[pair.b]
     pa, pb = layout.bodies[ia], layout.bodies[ib]
     from gearlang.model import MeshKind
-    if pair.kind is MeshKind.BEVEL:
+    if pair.kind is MeshKind.BEVEL or pair.a in layout.noncircular:   # whole gears
         from gearlang.cad.assembly import SolidCache, gear_instance
         cache = SolidCache()
         (xa, ya, ta), (xb, yb, tb) = pose[ia], pose[ib]
@@ -118,6 +118,17 @@ def _check_rack(layout: Layout, pair: PairFigures, ia: str, ib: str, angle: floa
     return PairReport(ia, ib, angle, figures, expected_distance(layout, pair))
 
 
+NONCIRCULAR_POSES = 6
+
+
+def noncircular_angles(layout: Layout, pair: PairFigures) -> list[float]:
+    """A noncircular pair's geometry changes along the turn: poses spread over one whole
+    input turn, each at a different fraction of a tooth pitch (k/n turn + k/n pitch)."""
+    pitch = 2 * math.pi / layout.specs[pair.a].teeth
+    n = NONCIRCULAR_POSES
+    return [2 * math.pi * k / n + pitch * k / n for k in range(n)]
+
+
 def check_meshes(layout: Layout, steps: int = 3, progress=None) -> list[PairReport]:
     """Every gear pair in mesh at `steps` input angles across one pitch of the input."""
     reports = []
@@ -126,9 +137,12 @@ def check_meshes(layout: Layout, steps: int = 3, progress=None) -> list[PairRepo
     for pair in layout.pairs:
         if (pair.a, pair.b) in flexible:
             continue   # a strain-wave mesh: the rigid round flexspline cannot be checked
+        angles = [pitch * k / steps for k in range(steps)]
+        if pair.a in layout.noncircular:
+            angles = noncircular_angles(layout, pair)
         for ia, ib in mesh_instances(layout, pair):
-            for k in range(steps):
-                reports.append(check_pair(layout, pair, ia, ib, pitch * k / steps))
+            for angle in angles:
+                reports.append(check_pair(layout, pair, ia, ib, angle))
                 if progress:
                     progress(f"{ia} -- {ib}")
     return reports

@@ -25,7 +25,8 @@ from gearlang.cad.racks import rack_phase
 from gearlang.model import BodyKind, GearKind
 
 # whole modules, in dependency order, then single objects of modules that import gearlang
-_MODULES = ["spec", "bspline", "profile", "occ", "gear2d", "solids", "bevel", "racks", "export"]
+_MODULES = ["spec", "bspline", "profile", "occ", "gear2d", "solids", "bevel", "racks", "noncircular",
+            "export"]
 _OBJECTS = [("assembly", ["Part", "placed", "cylinder", "tilted", "fused", "carrier_shape"]),
             ("verify", ["volume"]), ("command", ["parse_angle"])]
 
@@ -48,11 +49,24 @@ def pose(name: str, angle: float) -> tuple[float, float, float]:
         y = centre["axis"][1] + radius * math.sin(orbit)
     if "slide" in body:
         return x + body["slide"] * angle, y, 0.0
+    if "noncircular" in body:   # a noncircular gear turns by a function of the input angle
+        return x, y, turn_of(noncircular_gear(body["noncircular"]), angle)
     return x, y, body["ratio"] * angle
+
+
+def noncircular_gear(gear: str):
+    """The NoncircularGear of `gear`: its pair's numbers (g sampled over a turn) and role."""
+    data = NONCIRCULAR[gear]
+    return NoncircularGear(NoncircularPair(**data["pair"]), data["role"])
 
 
 def gear_shape(gear: str):
     """The solid of `gear` in its own frame (axis z, bottom face z = 0), built once."""
+    if gear in NONCIRCULAR:
+        key = noncircular_gear(gear)
+        if key not in _SOLIDS:
+            _SOLIDS[key] = noncircular_solid(key)
+        return _SOLIDS[key]
     spec = GearSpec(**GEARS[gear])
     if gear in RACKS:
         return rack_bar(spec, *RACKS[gear])
@@ -222,6 +236,7 @@ def _body_fields(layout: Layout, p: Placement, colour: tuple[float, float, float
         fields.append(f"ratio={p.ratio!r}")
     if p.carrier is not None:
         fields.append(f"orbit=({p.carrier!r}, {p.orbit_radius!r}, {p.orbit_angle!r})")
+    fields += [f"noncircular={g!r}" for g in p.gears if g in layout.noncircular]
     if p.gears:
         racks = {g for g in p.gears if layout.train.gears[g].kind is GearKind.RACK}
         entries = ", ".join(f"{g!r}: {_floats((gear_height(layout, p, g), 0.0 if g in racks else p.phase[g]))}"
@@ -244,6 +259,22 @@ def _body_fields(layout: Layout, p: Placement, colour: tuple[float, float, float
     return fields
 
 
+def _noncircular_lines(layout: Layout) -> list[str]:
+    """NONCIRCULAR: each noncircular gear's pair as numbers (g(v) sampled at 2 pi j / n, read
+    back by its trigonometric interpolant) and its role; the solids and poses follow."""
+    lines = ["# noncircular gears: role 'a' (input, turns by the angle) or 'b' (turns by -v_o(angle));",
+             "# pair: g(v) at v = 2 pi j / len(g), centre distance, module (mm), input teeth,",
+             "# output turns per input turn, the basic rack, the face width (mm)", "NONCIRCULAR = {"]
+    for gear, nc in layout.noncircular.items():
+        p = nc.pair
+        rows = [", ".join(repr(x) for x in p.g[i:i + 4]) for i in range(0, len(p.g), 4)]
+        g = "(\n" + ",\n".join(" " * 12 + r for r in rows) + ",\n        )"
+        rest = ", ".join(f"{key}={getattr(p, key)!r}" for key in p.__dataclass_fields__ if key != "g")
+        lines += [f"    {gear!r}: dict(role={nc.role!r}, pair=dict(", f"        g={g},",
+                  f"        {rest})),"]
+    return lines + ["}", ""]
+
+
 def parameters(layout: Layout, angle: float = 0.0) -> str:
     """The parameter block: every number the build functions read, names as string data."""
     train = layout.train
@@ -257,7 +288,8 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
               for g in train.gears if g in layout.specs]
     lines += ["}", "", "# straight bevel gears: pitch cone angle delta (rad)", "CONES = {"]
     lines += [f"    {g!r}: {d!r}," for g, d in layout.cones.items()]
-    lines += ["}", "", "# racks: centre x0 of the middle tooth (mm; it phases the rack against its",
+    lines += ["}", ""] + _noncircular_lines(layout)
+    lines += ["# racks: centre x0 of the middle tooth (mm; it phases the rack against its",
               "# mate), teeth, shear of the top face over the bottom one (mm, for a helical mate)",
               "RACKS = {"]
     for g, gear in train.gears.items():

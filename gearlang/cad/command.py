@@ -124,6 +124,9 @@ def prepare(model: Model, train: Train, state: str | None = None):
     ratios = ratios_from_analysis(train, analysis, state) if analysis is not None else None
     if state is not None and ratios is not None:
         layout.notes.append(f"posed in state `{state}` (`--state NAME` chooses another)")
+    if ratios is None and layout.noncircular:
+        from gearlang.cad.noncircular_map import ratios as noncircular_ratios
+        ratios = noncircular_ratios(layout)   # mean ratios; the pose follows Placement.turn
     if ratios is None:
         ratios = willis_ratios(train)
         layout.notes.append("speed ratios from the CAD room's own Willis solve")

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Callable
 
 from gearlang.cad.mapping import MM, gear_spec
 from gearlang.cad.spec import GearSpec, inverse_involute
@@ -118,6 +119,7 @@ class Placement:
     ratio: float = 0.0           # speed / input speed (absolute)
     placed: bool = False
     tilt: tuple[float, float] | None = None  # bevel mate: (apex height, shaft angle Sigma)
+    turn: Callable[[float], float] | None = None  # a turn not linear in the input angle
 
 
 @dataclass
@@ -130,6 +132,7 @@ class Layout:
     notes: list[str] = field(default_factory=list)
     cones: dict[str, float] = field(default_factory=dict)   # bevel gear -> pitch cone angle
     analysis: object = None   # the TrainAnalysis the centre distances came from, if any
+    noncircular: dict = field(default_factory=dict)   # gear -> noncircular.NoncircularGear
 
     def pose(self, angle: float) -> dict[str, tuple[float, float, float]]:
         """(x, y, rotation) of every body instance at input angle `angle` (rad); racks
@@ -145,7 +148,7 @@ class Layout:
             if p.kind is BodyKind.RACK:
                 out[p.name] = (x + p.ratio * MM * angle, y, 0.0)
             else:
-                out[p.name] = (x, y, p.ratio * angle)
+                out[p.name] = (x, y, p.ratio * angle if p.turn is None else p.turn(angle))
         return out
 
 
@@ -188,9 +191,13 @@ def _ring_tip_relief(specs: dict[str, GearSpec], pairs: list[PairFigures]) -> No
 
 def build_layout(train: Train, analysis: object = None) -> Layout:
     """Specs, pair figures, axis positions, faces and phases of `train` at angle 0."""
-    specs = {name: gear_spec(train, gear) for name, gear in train.gears.items()}
+    from gearlang.cad import noncircular_map
+    noncircular = noncircular_map.noncircular_gears(train)
+    specs = {name: noncircular_map.equivalent_spec(noncircular[name]) if name in noncircular
+             else gear_spec(train, gear) for name, gear in train.gears.items()}
     pairs = (analysis_pair_figures(train, analysis, specs) if analysis is not None
              else standard_pair_figures(train, specs))
+    pairs = noncircular_map.figures(noncircular, pairs)
     for gear, share in _gear_allowances(train, pairs, specs).items():
         specs[gear] = specs[gear].with_(thickness_allowance=share)
     for pair in pairs:   # the tips the analysis reports, so the teeth keep their clearance
@@ -199,11 +206,13 @@ def build_layout(train: Train, analysis: object = None) -> Layout:
                 k = max(specs[gear].tip_shortening, pair.tip_shortening)
                 specs[gear] = specs[gear].with_(tip_shortening=k)
     _ring_tip_relief(specs, pairs)
-    layout = Layout(train, specs, pairs, _instances(train), None, analysis=analysis)
+    layout = Layout(train, specs, pairs, _instances(train), None, analysis=analysis,
+                    noncircular=noncircular)
     layout.cones = _bevel_cones(train, specs)
     _faces(layout)
     _place(layout)
     _phase(layout)
+    noncircular_map.place(layout)
     return layout
 
 

@@ -1,7 +1,7 @@
 """From the model to plain numbers: GearSpecs (mm, rad) and the CAD diagnostics.
 
 Every user error the CAD commands can meet is found here, before any geometry is built:
-a gear without a module, a tooth count left symbolic, a noncircular gear, a mesh kind the
+a gear without a module, a tooth count left symbolic, a noncircular pair it cannot cut, a mesh kind the
 CAD room does not build. No OCP import here.
 """
 
@@ -33,13 +33,10 @@ def cad_diagnostics(train: Train) -> list[Diagnostic]:
     out: list[Diagnostic] = []
     for gear in train.gears.values():
         spans = gear.attribute_spans
-        if gear.noncircular:
-            out.append(error("cad-noncircular", f"`{gear.name}` is noncircular; the CAD "
-                             "commands build circular involute gears only", gear.span,
-                             help="plot its centrodes with `gearlang plot` instead"))
-            continue
         teeth = train.bind(gear.teeth) if gear.teeth is not None else None
-        if teeth is None or teeth.free_symbols:
+        if gear.noncircular:
+            pass   # its tooth count comes from its pitch curve (gearlang.cad.noncircular_map)
+        elif teeth is None or teeth.free_symbols:
             names = ", ".join(f"`{s}`" for s in sorted(map(str, teeth.free_symbols))) if teeth is not None else ""
             out.append(error("cad-symbolic-teeth", f"`{gear.name}` has no numeric tooth count"
                              + (f" (it depends on {names})" if names else ""),
@@ -64,6 +61,8 @@ def cad_diagnostics(train: Train) -> list[Diagnostic]:
                              help="the analysis still covers it; the CAD commands build "
                                   "external, internal, rack and straight bevel meshes"))
     out.extend(_bevel_trains(train))
+    from gearlang.cad.noncircular_map import noncircular_diagnostics
+    out.extend(noncircular_diagnostics(train))
     return out
 
 

@@ -39,7 +39,10 @@ def layout_diagnostics(layout: Layout) -> list[Diagnostic]:
     if analysis is not None:
         out.extend(d for d in getattr(analysis, "diagnostics", ())
                    if d.code in ANALYSIS_REFUSALS and d.severity.value == "error")
-    shapes, problems = profile_problems(layout.specs)
+    shapes, problems = profile_problems({n: s for n, s in layout.specs.items()
+                                         if n not in layout.noncircular})
+    from gearlang.cad.noncircular_map import profile_diagnostics
+    out.extend(profile_diagnostics(layout))
     for name, why in problems.items():
         gear = layout.train.gears[name]
         out.append(error("cad-bad-profile", f"the teeth of `{name}` cannot be built: {why}",
