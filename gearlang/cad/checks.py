@@ -73,7 +73,12 @@ def check_pair(layout: Layout, pair: PairFigures, ia: str, ib: str, angle: float
     sa, sb = layout.specs[pair.a], layout.specs[pair.b]
     pa, pb = layout.bodies[ia], layout.bodies[ib]
     from gearlang.model import MeshKind
-    if pair.kind is MeshKind.BEVEL or pair.a in layout.noncircular:   # whole gears
+    if pair.a in layout.noncircular:   # the teeth near the contact, posed
+        from gearlang.cad.noncircular import sector_solid
+        solid_a, solid_b = (placed(sector_solid(layout.noncircular[g], angle), x, y, p.z[g], p.phase[g] + t)
+                            for g, p, (x, y, t) in ((pair.a, pa, pose[ia]), (pair.b, pb, pose[ib])))
+        return PairReport(ia, ib, angle, check_mesh(solid_a, solid_b), 0.0)
+    if pair.kind is MeshKind.BEVEL:
         from gearlang.cad.assembly import SolidCache, gear_instance
         cache = SolidCache()
         (xa, ya, ta), (xb, yb, tb) = pose[ia], pose[ib]

@@ -30,7 +30,7 @@ import numpy as np
 from scipy.optimize import brentq, newton
 
 SPEED_SAMPLES = 2048     # samples of ds/dv over one turn for its Fourier series
-NODES = {"flank": 16, "fillet": 20, "root": 10, "tip": 16}   # Chebyshev nodes per piece
+NODES = {"flank": 16, "fillet": 32, "root": 10, "tip": 16}   # Chebyshev nodes per piece
 
 
 @dataclass(frozen=True)
@@ -276,6 +276,9 @@ def tip_height(gear: NoncircularGear, rack: Rack, centre: float, side: int) -> t
         q, n = _flank(rack, centre, side, np.array([eta]))
         point = generate(gear, q, n)[0]
         return foot(gear, point, centre + side * rack.half)[1] - target
+    if not height(low) < 0 < height(3 * target):
+        raise ValueError(f"a flank near s = {centre:.4g} mm does not run from the root to the tip "
+                         "(undercut or folded)")
     eta = brentq(height, low, 3 * target, xtol=1e-13)
     q, n = _flank(rack, centre, side, np.array([eta]))
     point = generate(gear, q, n)[0]
@@ -367,14 +370,48 @@ def crossing(polygon: np.ndarray, window: int) -> int | None:
 
 # ------------------------------------------------------------------ the solid (OCP)
 
-def noncircular_solid(gear: NoncircularGear):
-    """The gear body: the outline's pieces as B-spline edges (gear2d's refit), one
-    planar face, extruded by the face width."""
-    from gearlang.cad.bspline import reversed_curve
+@lru_cache(maxsize=16)
+def fitted_pieces(gear: NoncircularGear) -> tuple:
+    """The outline's pieces as B-splines with few poles (gear2d's refit: fillets by arc
+    length, the rest by their own parameter), in increasing s."""
     from gearlang.cad.gear2d import fitted
+    return tuple(fitted(piece) for piece in outline_pieces(gear))
+
+
+def noncircular_solid(gear: NoncircularGear):
+    """The gear body: the outline's pieces as B-spline edges, one planar face, extruded
+    by the face width."""
+    from gearlang.cad.bspline import reversed_curve
     from gearlang.cad.occ import bspline_edge, face_of, prism, wire_of
-    curves = [fitted(piece) for piece in outline_pieces(gear)]   # fillets refit by arc length
+    curves = list(fitted_pieces(gear))
     if gear.role == "a":   # a's s runs clockwise: turn the outline round
         curves = [reversed_curve(c) for c in reversed(curves)]
     wire = wire_of([bspline_edge(c) for c in curves])
     return prism(face_of(wire), gear.pair.face_width)
+
+
+def sector_solid(gear: NoncircularGear, angle: float, window: int = 3):
+    """Only the spaces within `window` pitches of the contact at input angle `angle` (both
+    curves have rolled s(angle) there), closed by two straight sides through the axis: a
+    small solid for fast interference checks (the pitch curve is star-shaped about it)."""
+    from gearlang.cad.bspline import BSpline, reversed_curve
+    from gearlang.cad.occ import bspline_edge, face_of, prism, wire_of
+    pair = gear.pair
+    z = pair.teeth_of(gear.role)
+    p = perimeter(pair, gear.role) / z
+    first = 0.0 if gear.role == "a" else p / 2
+    contact = float(arc_length(pair, np.array([float(angle)]))[0])
+    k0 = round((contact - first) / p)
+    pieces = fitted_pieces(gear)
+    curves = [pieces[(6 * k + j) % len(pieces)] for k in range(k0 - window, k0 + window + 1)
+              for j in range(6)][:-1]
+    if gear.role == "a":
+        curves = [reversed_curve(c) for c in reversed(curves)]
+    start, end = curves[0].poles[0], curves[-1].poles[-1]
+
+    def line(p0, p1) -> BSpline:
+        length = float(np.hypot(*(np.asarray(p1) - p0)))
+        return BSpline(1, np.array([0.0, 0.0, length, length]), np.array([p0, p1], dtype=float))
+    centre = np.zeros(2)
+    edges = [bspline_edge(c) for c in curves + [line(end, centre), line(centre, start)]]
+    return prism(face_of(wire_of(edges)), pair.face_width)

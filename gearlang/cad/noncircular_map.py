@@ -79,9 +79,13 @@ def plan(train: Train, mesh: Mesh) -> tuple[NoncircularPair | None, list[Diagnos
     if samples.mean() < 0:   # already signed (Eq. 1.1): the kinematic velocity is -g
         samples, exact, shifted = -samples, -exact, -shifted
     if np.any(samples <= 0) or np.any(exact <= 0):
-        return None, []      # the analysis' centrode-crosses-axis says why
+        low = float(min(samples.min(), exact.min()))
+        return None, [_refuse(mesh, f"g(v) reaches {low:.4g}, so a pitch radius E g/(1 + g) runs "
+                                    "through an axis", help="keep g(v) positive everywhere")]
     if np.max(np.abs(shifted - samples)) > FIT_LIMIT * np.max(np.abs(samples)):
-        return None, []      # the analysis' transmission-not-periodic says why
+        return None, [_refuse(mesh, "g(v) does not repeat after one input turn, so the input's "
+                                    "pitch curve does not close", help="use a g built from cos(k v) "
+                                    "and sin(k v) with whole k (Eq. 1.34)")]
     turns = float(samples.mean())
     if abs(turns - round(turns)) > 1e-9 or round(turns) < 1:
         return None, [_refuse(mesh, f"the output turns {turns:.6g} times per input turn; the pitch "
@@ -105,7 +109,7 @@ def plan(train: Train, mesh: Mesh) -> tuple[NoncircularPair | None, list[Diagnos
                               help="place the output's axis: `revolute b -> frame at 60mm`")]
     module = _value(train, ga.module if ga.module is not None else gb.module)
     if module is None:
-        return None, []      # cad-no-module says why
+        return None, []      # mapping's cad-no-module (an error) says why
     ts = ga.tooth_system
     faces = [f for f in (_value(train, ga.face_width), _value(train, gb.face_width)) if f]
     m = module * MM
