@@ -120,16 +120,26 @@ def plan(train: Train, mesh: Mesh) -> tuple[NoncircularPair | None, list[Diagnos
 
 
 def _whole_teeth(train: Train, mesh: Mesh, pair: NoncircularPair) -> tuple[NoncircularPair | None, list[Diagnostic]]:
-    """The nearest whole tooth counts and the module that gives them; refused concave."""
+    """The tooth counts (given, else the nearest whole ones) and the module that gives them;
+    refused when they disagree or the module moves too far, or a curve is concave."""
     k = pair.turns
     length = perimeter(pair, "b")
-    ga = train.gears[mesh.a]
+    ga, gb = train.gears[mesh.a], train.gears[mesh.b]
     span = ga.attribute_spans.get("module", mesh.span)
-    z_b = max(1, round(length / (math.pi * pair.module)))
-    module = length / (math.pi * z_b)
+    given_a, given_b = _value(train, ga.teeth), _value(train, gb.teeth)
+    if given_a is not None and (given_b if given_b is not None else given_a / k) * k != given_a:
+        where = gb.attribute_spans.get("teeth", gb.span) if given_b is not None else ga.attribute_spans.get("teeth", ga.span)
+        return None, [error("cad-noncircular-teeth", f"`{mesh.a}` has {given_a:g} teeth, not {k} times "
+                            f"`{mesh.b}`'s whole count: its pitch curve is {k} times as long", where,
+                            label="this tooth count", help=f"give `{mesh.a}` {k} times the teeth of "
+                                                           f"`{mesh.b}`, or leave the counts out")]
+    nearest = max(1, round(length / (math.pi * pair.module)))
+    z_b = int(given_b if given_b is not None else given_a / k if given_a is not None else nearest)
+    module = length / (math.pi * max(z_b, 1))
     moved = module / pair.module - 1
     out: list[Diagnostic] = []
-    if abs(moved) > MODULE_TOLERANCE or z_b < 3 or round(k * length / (math.pi * pair.module)) != k * z_b:
+    disagree = given_a is None and given_b is None and round(k * length / (math.pi * pair.module)) != k * z_b
+    if abs(moved) > MODULE_TOLERANCE or z_b < 3 or disagree:
         return None, [error("cad-noncircular-teeth", f"the pitch curves of `{mesh.a} -- {mesh.b}` hold "
                             f"{length / (math.pi * pair.module):.4g} and "
                             f"{k * length / (math.pi * pair.module):.4g} teeth of module {pair.module:g} mm",
