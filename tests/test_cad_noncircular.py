@@ -100,6 +100,31 @@ def test_the_pitch_curves_follow_the_analysis(example) -> None:
         assert nc.perimeter(pair, "a") == pytest.approx(length, rel=1e-7)
 
 
+def test_the_b_splines_keep_to_the_generated_outline(example) -> None:
+    """The solid's edges (gear2d's refit of each piece) against the exact rack-cut points at
+    300 parameters per piece that are not nodes: within 1e-6 mm (measured: about 1e-8)."""
+    _, layouts = example
+    gear = layouts["elliptic_pair"].noncircular["b"]
+    pair, rack = gear.pair, nc.rack_of(gear.pair)
+    centre = nc.perimeter(pair, "b") / pair.teeth_of("b") * 7.5      # space 7 of b
+    pieces = nc.space_pieces(gear, centre)[0]
+    low = rack.centre[1] - rack.radius * math.sin(rack.alpha)
+    top = nc.tip_height(gear, rack, centre, +1)[0]
+    exact = {"fillet": nc.generate(gear, *nc._fillet(rack, centre, +1, np.linspace(-math.pi / 2, -rack.alpha, 300))),
+             "flank": nc.generate(gear, *nc._flank(rack, centre, +1, np.linspace(low, top, 300))),
+             "root": nc.offset_points(gear, np.linspace(centre - rack.centre[0], centre + rack.centre[0], 300),
+                                      -rack.depth)}
+    from gearlang.cad.gear2d import fitted
+    for piece in pieces[2:]:
+        curve = fitted(piece)
+        dense = curve.evaluate(np.linspace(curve.knots[0], curve.knots[-1], 5001))
+        p0, d = dense[:-1], np.diff(dense, axis=0)
+        points = exact[piece.kind]
+        rel = points[:, None] - p0
+        t = np.clip((rel * d).sum(-1) / (d * d).sum(-1), 0, 1)
+        assert np.linalg.norm(rel - t[..., None] * d, axis=-1).min(axis=1).max() < 1e-6, piece.kind
+
+
 # ------------------------------------------------------------------ tooth counts, diagnostics
 
 def test_whole_tooth_counts_and_the_module_used(example) -> None:

@@ -178,8 +178,8 @@ def pitch_frame(gear: NoncircularGear, v: np.ndarray) -> tuple[np.ndarray, np.nd
 
 
 def curvature(gear: NoncircularGear, v: np.ndarray) -> np.ndarray:
-    """Signed curvature (1/mm) of the pitch curve, > 0 where convex: -dN/ds . T... as
-    k = (dT/ds) . (-N), by central differences in s (h = 1e-4 mm)."""
+    """Signed curvature (1/mm) of the pitch curve, > 0 where convex (the tangent turns
+    towards the axis): k = -(dT/ds) . N, by central differences in s (h = 1e-4 mm)."""
     pair = gear.pair
     s = arc_length(pair, v)
     h = 1e-4
