@@ -265,17 +265,32 @@ def test_a_misphased_gear_is_caught(scripts: Scripts) -> None:
     assert volume <= VOLUME_REL and place > 1e3 * PLACE_MM
 
 
-@pytest.mark.parametrize("path", sorted(REFUSED), ids=[f"{p}[refused: {r}]" for p, r in sorted(REFUSED.items())])
-def test_codegen_refuses_what_cad_refuses(path: str, tmp_path: Path) -> None:
-    """The examples left out above are refused by the CAD diagnostics, for the reason
-    given, and `gearlang codegen` writes no script for them."""
-    model = _compile((ROOT / path).read_text())
-    for train in model.trains:
-        assert set(_errors(cad_diagnostics(train))) == {REFUSED[path]}
+CROSSED = """train crossed { module 1mm ground f
+    gear a (teeth = 20)
+    gear b (teeth = 30)
+    revolute a -> f
+    revolute b -> f
+    mesh a -- b (kind = crossed, shaft_angle = 90deg) }
+"""
+
+
+def test_codegen_refuses_a_mesh_cad_does_not_build(tmp_path: Path) -> None:
+    """With every example built, a crossed-helical pair keeps the refusal path covered:
+    located diagnostic, exit 1, no script written."""
+    spec = tmp_path / "crossed.gear"
+    spec.write_text(CROSSED, encoding="utf-8")
     out = tmp_path / "model.py"
-    done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", path, "-o", str(out)],
+    done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", str(spec), "-o", str(out)],
                           capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 1 and REFUSED[path] in done.stderr and not out.exists()
+    assert done.returncode == 1 and not out.exists(), done.stderr
+    assert "error[cad-unsupported-mesh]" in done.stderr and "crossed.gear:6:5" in done.stderr
+    assert "Traceback" not in done.stderr
+    for path, code in sorted(REFUSED.items()):   # examples refused, if any again
+        model = _compile((ROOT / path).read_text())
+        assert all(set(_errors(cad_diagnostics(train))) == {code} for train in model.trains)
+        done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", path, "-o", str(out)],
+                              capture_output=True, text=True, cwd=ROOT)
+        assert done.returncode == 1 and code in done.stderr and not out.exists()
 
 
 def _codegen(path: str, out: Path, seed: str) -> str:
