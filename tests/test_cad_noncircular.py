@@ -245,3 +245,32 @@ def test_the_example_meshes_in_occt(example) -> None:
     finally:
         layout.bodies["b"].phase["b"] -= 0.01
     assert not report.ok and report.figures.relative_overlap > 1e-5
+
+
+def test_the_output_gear_can_be_the_input() -> None:
+    """`analyze { input b ... }`: the input angle turns b; a follows with -v_o(v_a) = theta,
+    checked against scipy's quadrature of g = 1 + 3/10 cos v (v_o = v + 3/10 sin v)."""
+    from scipy.integrate import quad
+    from scipy.optimize import brentq
+
+    source = _source("1 + 3/10*cos(v)").replace("input a  output b", "input b  output a")
+    model = compile_text(source, "t.gear").model
+    layout = prepare(model, model.trains[0])
+    pa = next(p for p in layout.bodies.values() if "a" in p.gears)
+    pb = next(p for p in layout.bodies.values() if "b" in p.gears)
+    for theta in (0.0, 0.37, 2.0, -1.1):
+        posed = layout.pose(theta)
+        assert posed[pb.name][2] == pytest.approx(theta, abs=1e-12)
+        v_o = lambda v: quad(lambda x: 1 + 0.3 * math.cos(x), 0.0, v, epsabs=1e-14)[0]
+        v_a = brentq(lambda v: -v_o(v) - theta, -10, 10, xtol=1e-14)
+        assert posed[pa.name][2] == pytest.approx(v_a, abs=1e-10)
+
+
+def test_backlash_on_a_noncircular_mesh_is_not_dropped_silently() -> None:
+    source = _source("1 + 3/10*cos(v)").replace("mesh a -- b  g(v)", "mesh a -- b (backlash = 50um) g(v)")
+    model = compile_text(source, "t.gear").model
+    found = [d for d in cad_diagnostics(model.trains[0]) if d.code == "cad-noncircular-backlash"]
+    assert len(found) == 1 and found[0].severity.value == "warning" and found[0].span.line == 8
+    assert "0.05 mm" in found[0].message
+    _, plain = _train("1 + 3/10*cos(v)")
+    assert "cad-noncircular-backlash" not in {d.code for d in cad_diagnostics(plain)}

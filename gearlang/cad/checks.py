@@ -75,7 +75,8 @@ def check_pair(layout: Layout, pair: PairFigures, ia: str, ib: str, angle: float
     from gearlang.model import MeshKind
     if pair.a in layout.noncircular:   # the teeth near the contact, posed
         from gearlang.cad.noncircular import sector_solid as noncircular_sector
-        solid_a, solid_b = (placed(noncircular_sector(layout.noncircular[g], angle), x, y, p.z[g], p.phase[g] + t)
+        v = ta   # gear a's turn is the pair's v, whichever gear the input angle turns
+        solid_a, solid_b = (placed(noncircular_sector(layout.noncircular[g], v), x, y, p.z[g], p.phase[g] + t)
                             for g, p, (x, y, t) in ((pair.a, pa, pose[ia]), (pair.b, pb, pose[ib])))
         return PairReport(ia, ib, angle, check_mesh(solid_a, solid_b), 0.0)
     if pair.kind is MeshKind.BEVEL:

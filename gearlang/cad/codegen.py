@@ -21,6 +21,7 @@ from pathlib import Path
 from gearlang.cad.assembly import body_colours, carrier_size, gear_height, hub_size, shaft_size
 from gearlang.cad.layout import Layout, Placement
 from gearlang.cad.mapping import MM
+from gearlang.cad.noncircular_map import driver
 from gearlang.cad.racks import rack_phase
 from gearlang.model import BodyKind, GearKind
 
@@ -50,7 +51,8 @@ def pose(name: str, angle: float) -> tuple[float, float, float]:
     if "slide" in body:
         return x + body["slide"] * angle, y, 0.0
     if "noncircular" in body:   # a noncircular gear turns by a function of the input angle
-        return x, y, turn_of(noncircular_gear(body["noncircular"]), angle)
+        gear = body["noncircular"]
+        return x, y, turn_of(noncircular_gear(gear), angle, NONCIRCULAR[gear]["driver"])
     return x, y, body["ratio"] * angle
 
 
@@ -262,7 +264,8 @@ def _body_fields(layout: Layout, p: Placement, colour: tuple[float, float, float
 def _noncircular_lines(layout: Layout) -> list[str]:
     """NONCIRCULAR: each noncircular gear's pair as numbers (g(v) sampled at 2 pi j / n, read
     back by its trigonometric interpolant) and its role; the solids and poses follow."""
-    lines = ["# noncircular gears: role 'a' (input, turns by the angle) or 'b' (turns by -v_o(angle));",
+    lines = ["# noncircular gears: role 'a' (turns by v) or 'b' (turns by -v_o(v)); the input angle",
+             "# is v when the driver is 'a', and b's turn when it is 'b';",
              "# pair: g(v) at v = 2 pi j / len(g), centre distance, module (mm), input teeth,",
              "# output turns per input turn, the basic rack, the face width (mm)", "NONCIRCULAR = {"]
     for gear, nc in layout.noncircular.items():
@@ -270,7 +273,8 @@ def _noncircular_lines(layout: Layout) -> list[str]:
         rows = [", ".join(repr(x) for x in p.g[i:i + 4]) for i in range(0, len(p.g), 4)]
         g = "(\n" + ",\n".join(" " * 12 + r for r in rows) + ",\n        )"
         rest = ", ".join(f"{key}={getattr(p, key)!r}" for key in p.__dataclass_fields__ if key != "g")
-        lines += [f"    {gear!r}: dict(role={nc.role!r}, pair=dict(", f"        g={g},",
+        lines += [f"    {gear!r}: dict(role={nc.role!r}, driver={driver(layout, gear)!r}, pair=dict(",
+                  f"        g={g},",
                   f"        {rest})),"]
     return lines + ["}", ""]
 

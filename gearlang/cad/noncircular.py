@@ -102,9 +102,22 @@ def output_angle(pair: NoncircularPair, v: np.ndarray | float) -> np.ndarray | f
     return fourier_eval(pair.g, np.asarray(v, dtype=float), -1)
 
 
-def turn_of(gear: NoncircularGear, angle: float) -> float:
-    """The body's turn (rad) at input angle `angle`: the pose hook of layout and codegen."""
-    return float(angle) if gear.role == "a" else -float(output_angle(gear.pair, angle))
+def input_angle(pair: NoncircularPair, w: float) -> float:
+    """The v with v_o(v) = w: v_o is increasing (g > 0), so Newton from w / k converges."""
+    v = float(w) / pair.turns
+    for _ in range(50):
+        step = (float(output_angle(pair, v)) - float(w)) / float(g_of(pair, np.array([v]))[0])
+        v -= step
+        if abs(step) < 1e-15 * max(1.0, abs(v)):
+            break
+    return v
+
+
+def turn_of(gear: NoncircularGear, angle: float, driver: str = "a") -> float:
+    """The body's turn (rad) at input angle `angle`, the input being gear `driver` ("a" or
+    "b") of the pair: a turns by v, b by -v_o(v) (Eq. 1.1). The pose hook of layout and codegen."""
+    v = float(angle) if driver == "a" else input_angle(gear.pair, -float(angle))
+    return v if gear.role == "a" else -float(output_angle(gear.pair, v))
 
 
 # ------------------------------------------------------------------ the pitch curves

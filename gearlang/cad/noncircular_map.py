@@ -116,7 +116,14 @@ def plan(train: Train, mesh: Mesh) -> tuple[NoncircularPair | None, list[Diagnos
     pair = NoncircularPair(base.g, e * MM, m, k, k, _value(train, ga.pressure_angle) or math.radians(20),
                            float(ts.addendum), float(ts.dedendum), float(ts.root_fillet),
                            min(faces) * MM if faces else 10.0 * m)
-    return _whole_teeth(train, mesh, pair)
+    built, out = _whole_teeth(train, mesh, pair)
+    backlash = _value(train, mesh.backlash)
+    if built is not None and backlash:
+        out.append(warning("cad-noncircular-backlash", f"`{mesh.a} -- {mesh.b}` is built at zero "
+                           f"backlash, not the {backlash * MM:g} mm given: one rack cuts both "
+                           "gears, so their teeth are conjugate and touch", mesh.span,
+                           help="thin the teeth in the CAD tool, or drop `backlash` from this mesh"))
+    return built, out
 
 
 def _whole_teeth(train: Train, mesh: Mesh, pair: NoncircularPair) -> tuple[NoncircularPair | None, list[Diagnostic]]:
@@ -241,7 +248,15 @@ def place(layout: object) -> None:
         gamma = math.atan2(pb.y - pa.y, pb.x - pa.x)
         for p, gear in ((pa, mesh.a), (pb, mesh.b)):
             p.phase[gear] = gamma
-            p.turn = partial(turn_of, layout.noncircular[gear])
+            p.turn = partial(turn_of, layout.noncircular[gear], driver=driver(layout, gear))
+
+
+def driver(layout: object, gear: str) -> str:
+    """Which gear of `gear`'s pair the input angle turns: "b" when the analysis' input is
+    the output gear's body, else "a" (the pair's first gear)."""
+    from gearlang.cad.speeds import choose_input
+    mesh = next(m for m in noncircular_meshes(layout.train) if gear in (m.a, m.b))
+    return "b" if choose_input(layout.train)[0] == layout.train.gears[mesh.b].body else "a"
 
 
 def figures(gears: dict[str, NoncircularGear], pairs: list) -> list:
@@ -262,9 +277,11 @@ def figures(gears: dict[str, NoncircularGear], pairs: list) -> list:
 
 
 def ratios(layout: object) -> dict[str, float]:
-    """Mean speed ratios (a: 1, b: -k): the pose itself follows `turn_of`."""
+    """Mean speed ratios to the input (a: 1, b: -k; 1/-k the other way round when b
+    drives): the pose itself follows `turn_of`."""
     out: dict[str, float] = {}
     for name, gear in layout.noncircular.items():
         body = layout.train.gears[name].body
-        out[body] = 1.0 if gear.role == "a" else -float(gear.pair.turns)
+        mean = 1.0 if gear.role == "a" else -float(gear.pair.turns)
+        out[body] = mean if driver(layout, name) == "a" else -mean / gear.pair.turns
     return out
