@@ -133,6 +133,7 @@ class Layout:
     cones: dict[str, float] = field(default_factory=dict)   # bevel gear -> pitch cone angle
     analysis: object = None   # the TrainAnalysis the centre distances came from, if any
     noncircular: dict = field(default_factory=dict)   # gear -> noncircular.NoncircularGear
+    waves: dict = field(default_factory=dict)   # flexspline gear -> harmonic.StrainWave
 
     def pose(self, angle: float) -> dict[str, tuple[float, float, float]]:
         """(x, y, rotation) of every body instance at input angle `angle` (rad); racks
@@ -213,6 +214,8 @@ def build_layout(train: Train, analysis: object = None) -> Layout:
     _place(layout)
     _phase(layout)
     noncircular_map.place(layout)
+    from gearlang.cad.harmonic import strain_waves
+    strain_waves(layout)   # wave-generator meshes: coaxial, the flexspline deformed
     return layout
 
 

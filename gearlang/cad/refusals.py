@@ -15,7 +15,7 @@ from typing import Callable
 
 from gearlang.cad.layout import Layout
 from gearlang.cad.precheck import POSES, mesh_overlaps, profile_problems
-from gearlang.diagnostics import Diagnostic, Label, error, warning
+from gearlang.diagnostics import Diagnostic, Label, error
 from gearlang.limits import current
 from gearlang.model import Mesh
 
@@ -51,12 +51,8 @@ def layout_diagnostics(layout: Layout) -> list[Diagnostic]:
                          help="reduce the profile shift, use more teeth or a smaller pressure "
                               "angle, or a tooth system with a smaller root fillet"))
     flexible = {(m.a, m.b) for m in layout.train.meshes if m.carrier is not None}
-    for a, b in sorted(flexible):
-        mesh = _mesh(layout, a, b)
-        out.append(warning("cad-flexible-mesh", f"`{a} -- {b}` is a strain-wave mesh: the "
-                           "flexspline is built round and rigid, and the mesh is not checked",
-                           mesh.span if mesh else layout.train.span,
-                           help="the CAD model shows the parts; the analysis covers the kinematics"))
+    from gearlang.cad.harmonic import wave_diagnostics
+    out.extend(wave_diagnostics(layout, shapes, flexible))
     refused_spans = {d.span for d in out}
     worst: dict[tuple[str, str], list] = {}
     for overlap in mesh_overlaps(layout, shapes, skip=flexible):
