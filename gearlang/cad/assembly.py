@@ -74,6 +74,12 @@ def build_parts(layout: Layout, angle: float = 0.0, cache: SolidCache | None = N
     colours = body_colours(layout)
     for p in layout.bodies.values():
         x, y, turn = pose[p.name]
+        if layout.waves:   # a harmonic drive's flexspline and wave generator
+            from gearlang.cad.harmonic_solids import is_wave_body, wave_body
+            if is_wave_body(layout, p):
+                parts.append(Part(p.name, p.body, p.kind, wave_body(layout, p, pose, cache),
+                                  colours[p.name], list(p.gears)))
+                continue
         shape = _body_shape(layout, p, x, y, turn, cache)
         if shape is not None:
             parts.append(Part(p.name, p.body, p.kind, shape, colours[p.name], list(p.gears)))

@@ -141,8 +141,10 @@ def check_meshes(layout: Layout, steps: int = 3, progress=None) -> list[PairRepo
     pitch = input_pitch(layout)
     flexible = {(m.a, m.b) for m in layout.train.meshes if m.carrier is not None}
     for pair in layout.pairs:
-        if (pair.a, pair.b) in flexible:
-            continue   # a strain-wave mesh: the rigid round flexspline cannot be checked
+        if (pair.a, pair.b) in flexible:   # a strain-wave mesh: the deformed flexspline
+            from gearlang.cad.harmonic_solids import wave_reports
+            reports.extend(wave_reports(layout, pair, steps, progress))
+            continue
         angles = [pitch * k / steps for k in range(steps)]
         if pair.a in layout.noncircular:
             angles = noncircular_angles(layout, pair)
