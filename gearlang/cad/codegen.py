@@ -4,8 +4,8 @@ The script opens with the parameters (one GearSpec's fields per gear, one record
 instance: its axis, speed ratio, gears with face heights and phases, and the few numbers
 of a hub, carrier or shaft), then the functions that pose and build the bodies from them,
 then the CAD room's own geometry code pasted in (spec, bspline, profile, occ, gear2d,
-solids, bevel, racks, export and the placing helpers of assembly: they import only numpy,
-scipy, OCP, build123d and each other). Sizes and the placing code are assembly's own; the
+solids, bevel, racks, export, wave, flexspline and the placing helpers of assembly: they
+import only numpy, scipy, OCP, build123d and each other). Sizes and the placing code are assembly's own; the
 pose and what each body is made of are restated in the script (layout and assembly import
 gearlang, so they cannot be pasted), and tests/test_cad_codegen.py holds the script to
 `build_parts` body for body, at rest and posed.
@@ -27,7 +27,7 @@ from gearlang.model import BodyKind, GearKind
 
 # whole modules, in dependency order, then single objects of modules that import gearlang
 _MODULES = ["spec", "bspline", "profile", "occ", "gear2d", "solids", "bevel", "racks", "noncircular",
-            "export"]
+            "export", "wave", "flexspline"]
 _OBJECTS = [("assembly", ["Part", "placed", "cylinder", "tilted", "fused", "carrier_shape"]),
             ("verify", ["volume"]), ("command", ["parse_angle"])]
 
@@ -83,6 +83,15 @@ def body_shape(name: str, angle: float):
     carrier plate with its planet pins, else a shaft; None when there is nothing to build."""
     body = BODIES[name]
     x, y, turn = pose(name, angle)
+    if "wave" in body:   # a flexspline, deformed where the wave generator stands
+        generator, bore, neutral, amplitude = body["wave"]
+        psi = pose(generator, angle)[2]
+        (gear, (z, phase)), = body["gears"].items()
+        spec = GearSpec(**GEARS[gear])
+        return placed(flexspline_solid(spec, Wave(bore, neutral, amplitude), phase + turn - psi), x, y, z, psi)
+    if "plug" in body:   # a wave generator: the elliptical plug the flexspline sits on
+        bore, neutral, amplitude, width, z = body["plug"]
+        return placed(wave_generator_solid(Wave(bore, neutral, amplitude), width), x, y, z, turn)
     shapes = []
     for gear, (z, phase) in body.get("gears", {}).items():
         shape = placed(gear_shape(gear), x, y, z, 0.0 if gear in RACKS else phase + turn)
@@ -232,6 +241,7 @@ def _body_fields(layout: Layout, p: Placement, colour: tuple[float, float, float
     builds nothing for it (a carrier without planets, a body without gears)."""
     fields = [f"body={p.body!r}", f"kind={p.kind.value!r}", f"colour={_floats(colour)}",
               f"axis={_floats((p.x, p.y))}"]
+    fields += _wave_fields(layout, p)
     if p.kind is BodyKind.RACK:
         fields.append(f"slide={p.ratio * MM!r}")
     else:
@@ -248,6 +258,8 @@ def _body_fields(layout: Layout, p: Placement, colour: tuple[float, float, float
             fields.append(f"tilt={_floats(p.tilt)}")
         if len(p.gears) > 1:
             fields.append(f"hub={_floats(hub_size(layout, p))}")
+    elif any(f.startswith("plug=") for f in fields):
+        pass
     elif p.kind is BodyKind.CARRIER:
         size = carrier_size(layout, p)
         if size is None:
@@ -279,6 +291,22 @@ def _noncircular_lines(layout: Layout) -> list[str]:
     return lines + ["}", ""]
 
 
+def _wave_fields(layout: Layout, p: Placement) -> list[str]:
+    """A harmonic drive's records: the flexspline's wave (its generator and the map's
+    bore, neutral radius and amplitude), the wave generator's plug (the same, its face
+    width and height)."""
+    for strain in layout.waves.values():
+        w = strain.wave
+        numbers = f"{w.bore!r}, {w.neutral!r}, {w.amplitude!r}"
+        flex = next(q for q in layout.bodies.values() if strain.flex in q.gears)
+        if p is flex and len(p.gears) == 1:
+            return [f"wave=({strain.generator!r}, {numbers})"]
+        if p.name == strain.generator:
+            width = layout.specs[strain.flex].face_width
+            return [f"plug=({numbers}, {width!r}, {flex.z[strain.flex]!r})"]
+    return []
+
+
 def parameters(layout: Layout, angle: float = 0.0) -> str:
     """The parameter block: every number the build functions read, names as string data."""
     train = layout.train
@@ -306,7 +334,9 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
               "# radius mm, angle rad at input angle 0); gears: {gear: (bottom face z mm, phase rad)};",
               "# tilt: a bevel mate's (apex height mm, shaft angle rad) about the y axis; hub, shaft:",
               "# (radius, z0, height) mm on the axis; a carrier's plate and pin: the same, and its pins at",
-              "# pin_orbit mm from the axis at pin_angles (rad) at input angle 0",
+              "# pin_orbit mm from the axis at pin_angles (rad) at input angle 0; wave: a flexspline's",
+              "# wave generator and (bore, neutral line radius, amplitude w0) mm of its deformation;",
+              "# plug: a wave generator's (bore, neutral, w0, face width, z0) mm",
               "BODIES = {"]
     colours = body_colours(layout)
     orbited = {p.carrier for p in layout.bodies.values() if p.carrier is not None}
