@@ -127,12 +127,16 @@ def test_the_time_budget_stops_the_build(tmp_path, capsys):
     assert "error[cad-too-slow]" in err and "--limit cad_seconds" in err
 
 
-def test_a_strain_wave_mesh_is_built_but_not_checked(capsys):
+def test_a_strain_wave_mesh_is_built_deformed_and_checked(capsys):
+    """The harmonic example: the flexspline deformed on its wave generator meshes the
+    circular spline without overlap (OCCT booleans at three wave-generator angles), so no
+    cad-flexible-mesh warning (tests/test_cad_harmonic.py has the ISO 53 drive that warns)."""
     root = Path(__file__).resolve().parent.parent
     assert cli.main(["cad", str(root / "examples" / "seed" / "harmonic.gear"), "--check"]) == 0
     captured = capsys.readouterr()
-    assert "warning[cad-flexible-mesh]" in captured.err
-    assert "mesh  flex -- spline" not in captured.out and "check: all passed" in captured.out
+    assert "cad-flexible-mesh" not in captured.err
+    assert captured.out.count("mesh  flex -- spline") == 3 and "check: all passed" in captured.out
+    assert "solid wg " in captured.out
 
 
 def test_sampled_pairs_are_refused_or_build_clean():
