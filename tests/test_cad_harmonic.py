@@ -168,3 +168,22 @@ def test_the_example_clears_and_full_height_teeth_do_not(example):
     assert 0.1 < found.depth < 0.25 and 60 < abs(math.degrees(found.at)) % 180 < 120
     warning = next(d for d in layout_diagnostics(iso) if d.code == "cad-flexible-mesh")
     assert warning.severity.value == "warning" and " um into the circular spline" in warning.message
+
+
+def test_the_built_flexspline_keeps_its_area(example):
+    """The built solid: the map's area element is (1 + h kappa) dsigma dh and the neutral
+    line's turning integrates to 2 pi, as the round ring's (1 + h / r_n) does, so the
+    deformed flexspline has the round ring's volume (OCCT on both; they differ by 1e-10
+    relative, the tooth shape's correlation with kappa averaging out over 200 teeth)."""
+    pytest.importorskip("OCP")
+    from gearlang.cad.assembly import build_parts
+    from gearlang.cad.solids import gear_solid
+    from gearlang.cad.verify import check_solid, volume
+    parts = {p.name: p for p in build_parts(example, 0.37)}
+    spec, wave = example.specs["flex"], example.waves["flex"].wave
+    deformed = check_solid(parts["flex"].shape)
+    assert deformed.valid and deformed.closed
+    assert deformed.volume == pytest.approx(volume(gear_solid(spec.with_(bore=2 * wave.bore))), rel=1e-8)
+    a, b = wave.axes
+    plug = check_solid(parts["wg"].shape)
+    assert plug.valid and plug.volume == pytest.approx(math.pi * (a * b - (0.3 * b) ** 2) * spec.face_width, rel=1e-9)

@@ -3,8 +3,9 @@
 `wave_body` builds the flexspline deformed at the pose (its shape depends on where the
 wave generator is) and the wave generator's plug; `wave_reports` poses the flexspline
 against the circular spline at several wave-generator angles across the mesh's period,
-on sectors of both around the major axis (the two lobes are alike when both tooth counts
-are even): the boolean common and the minimum distance.
+on sectors of both around the major axis and in the transition zones beside it (the two
+lobes are alike when both tooth counts are even): the boolean common and the minimum
+distance.
 """
 
 from __future__ import annotations
@@ -19,9 +20,10 @@ from gearlang.cad.flexspline import flexspline_sector, flexspline_solid, wave_ge
 from gearlang.cad.harmonic import StrainWave, _wave_period, wave_pose
 from gearlang.cad.layout import Layout, PairFigures, Placement
 from gearlang.cad.solids import sector_solid
-from gearlang.cad.verify import check_mesh
+from gearlang.cad.verify import MeshCheck, check_mesh
 
-WINDOW = 8   # pitches either side of the major axis in the checked sectors
+WINDOW = 6                                        # pitches either side of a sector's centre
+SECTORS = (0.0, math.radians(75), -math.radians(75))  # from the major axis: mesh, transition
 
 
 def _strain_of(layout: Layout, p: Placement) -> StrainWave | None:
@@ -58,8 +60,9 @@ def wave_body(layout: Layout, p: Placement, pose: dict, cache: SolidCache) -> To
 
 
 class WaveReport(PairReport):
-    """A harmonic mesh at one pose: no overlap, and the teeth come at least as close as the
-    rigid pair's half normal backlash (they engage); `expected_distance` is that figure."""
+    """A harmonic mesh at one pose: no overlap in any sector, and the teeth come at least as
+    close as the rigid pair's half normal backlash (they engage); `expected_distance` is
+    that figure."""
 
     @property
     def ok(self) -> bool:
@@ -69,7 +72,9 @@ class WaveReport(PairReport):
 
 def wave_reports(layout: Layout, pair: PairFigures, steps: int = 3, progress=None) -> list[WaveReport]:
     """The flexspline against the circular spline at `steps` input angles across the
-    period after which the mesh repeats, on sectors around the major axis."""
+    period after which the mesh repeats, on sectors of WINDOW pitches either side of the
+    major axis and of the transition zone 75deg either side of it (where full-height teeth
+    collide): overlaps summed, the least distance kept."""
     strain = layout.waves.get(pair.a) or layout.waves.get(pair.b)
     if strain is None:
         return []
@@ -81,12 +86,17 @@ def wave_reports(layout: Layout, pair: PairFigures, steps: int = 3, progress=Non
         angle = period * k / steps
         pose = layout.pose(angle)
         psi, relative = wave_pose(layout, strain, pose)
-        flex = placed(flexspline_sector(layout.specs[strain.flex], strain.wave, relative, 0.0, WINDOW),
-                      pf.x, pf.y, pf.z[strain.flex], psi)
         turn_c = pc.phase[strain.spline] + pose[pc.name][2]
-        spline = placed(sector_solid(layout.specs[strain.spline], psi - turn_c, WINDOW),
-                        pc.x, pc.y, pc.z[strain.spline], turn_c)
-        out.append(WaveReport(pf.name, pc.name, angle, check_mesh(flex, spline), expected_distance(layout, pair)))
+        found = []
+        for centre in SECTORS:
+            flex = placed(flexspline_sector(layout.specs[strain.flex], strain.wave, relative, centre, WINDOW),
+                          pf.x, pf.y, pf.z[strain.flex], psi)
+            spline = placed(sector_solid(layout.specs[strain.spline], psi + centre - turn_c, WINDOW),
+                            pc.x, pc.y, pc.z[strain.spline], turn_c)
+            found.append(check_mesh(flex, spline))
+        overlap = sum(f.overlap_volume for f in found)
+        figures = MeshCheck(overlap, max(f.relative_overlap for f in found), min(f.min_distance for f in found))
+        out.append(WaveReport(pf.name, pc.name, angle, figures, expected_distance(layout, pair)))
         if progress:
             progress(f"{pf.name} -- {pc.name}")
     return out
