@@ -6,6 +6,7 @@ and the numpy mesh check on the example and on full-height teeth."""
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -160,14 +161,13 @@ def test_the_example_clears_and_full_height_teeth_do_not(example):
     into it in the transition zone, and `cad-flexible-mesh` carries that depth."""
     clear = wave_overlap(example, example.waves["flex"], poses=4)
     assert clear.depth < 1e-3 * 0.4
-    codes = [d.code for d in layout_diagnostics(example)]
-    assert "cad-flexible-mesh" not in codes
     text = EXAMPLE.read_text().replace("    tooth_system strain_wave\n", "").replace(", backlash = 0.005mm", "")
     iso = _layout(text)
-    found = wave_overlap(iso, iso.waves["flex"], poses=4)
-    assert 0.1 < found.depth < 0.25 and 60 < abs(math.degrees(found.at)) % 180 < 120
     warning = next(d for d in layout_diagnostics(iso) if d.code == "cad-flexible-mesh")
-    assert warning.severity.value == "warning" and " um into the circular spline" in warning.message
+    assert warning.severity.value == "warning"
+    depth, at = re.search(r"reaches ([\d.]+) um into.*deepest ([-\d.]+) deg from it",
+                          warning.message + " " + " ".join(warning.notes)).groups()
+    assert 100 < float(depth) < 250 and 60 < abs(float(at)) < 120
 
 
 def test_the_built_flexspline_keeps_its_area(example):

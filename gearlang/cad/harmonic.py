@@ -96,13 +96,18 @@ def mesh_depth(flex: SpaceShape, spline: SpaceShape, wave: Wave, relative: float
     (angle from the major axis, rad). Frame: the wave generator's; the flexspline's tooth
     0 at `relative`, the spline's space 0 at `spline_turn`. Flexspline points go to the
     spline's frame by the forward map; spline points back to the round flexspline by the
-    inverse map (`Wave.undeform`), where `depth_inside` measures them."""
+    inverse map (`Wave.undeform`), where `depth_inside` measures them. With both tooth
+    counts even, turning everything by pi maps teeth onto teeth and the two-lobed wave onto
+    itself, so only the lobe on +x is looked at."""
     pf, pc = 2 * math.pi / flex.teeth, 2 * math.pi / spline.teeth
     reach_f = flex.tip + wave.amplitude          # no deformed flexspline point lies beyond
     kf = np.arange(flex.teeth)
     centres = relative + flex.offset + kf * pf - pf / 2
     tips = wave.deform(flex.tip * np.stack([np.cos(centres), np.sin(centres)], axis=-1))
     near = np.hypot(tips[:, 0], tips[:, 1]) > spline.tip - 0.5 * flex.module
+    lobe = flex.teeth % 2 == 0 and spline.teeth % 2 == 0   # then the mesh is symmetric under pi
+    if lobe:
+        near &= np.cos(centres) > -0.05
     worst, where = -math.inf, 0.0
     if near.any():
         points = wave.deform_polar(*_polar_pitches(flex, relative + flex.offset, kf[near]))
@@ -113,6 +118,8 @@ def mesh_depth(flex: SpaceShape, spline: SpaceShape, wave: Wave, relative: float
     angles = spline_turn + spline.offset + kc * pc
     tips = wave.deform(flex.tip * np.stack([np.cos(angles), np.sin(angles)], axis=-1))
     near = np.hypot(tips[:, 0], tips[:, 1]) > spline.tip - 0.5 * flex.module
+    if lobe:
+        near &= np.cos(angles) > -0.05
     if near.any():
         rho, angle = _polar_pitches(spline, spline_turn + spline.offset, kc[near])
         points = rho[:, None] * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
