@@ -56,7 +56,8 @@ def ratios_from_analysis(train: Train, analysis: object, state: str | None = Non
             extra.append(candidates[-1])
     else:
         return None
-    w = sympy.Symbol(f"w_{inp}")
+    from gearlang.analysis.result import speed_symbol
+    w = speed_symbol(inp)   # `w_diff__carrier` for a component's `diff.carrier`
     out: dict[str, float] = {}
     for body, expr in speeds.items():
         value = analysis.exact(expr) if hasattr(analysis, "exact") else expr  # type: ignore[attr-defined]
