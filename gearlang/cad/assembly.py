@@ -2,7 +2,9 @@
 
 Solids are built once per distinct GearSpec (identical planets share one) and placed by
 a transformation; a compound body fuses its gears and a hub into one solid; carriers are
-a plate with planet pins; shafts a cylinder on their axis; racks a basic-rack bar.
+a plate with planet pins (a differential case with cross pins for bevel pinions,
+gearlang.cad.bevel_case); shafts a cylinder on their axis; racks a basic-rack bar. A
+bevel-placed gear is turned about the cone apex by its orientation (`tilted`).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder
 from OCP.gp import gp_Ax1, gp_Ax2, gp_Dir, gp_Pnt, gp_Trsf, gp_Vec
 from OCP.TopoDS import TopoDS_Shape
 
+from gearlang.cad.bevel_layout import case_size, orientation_at
 from gearlang.cad.layout import Layout, Placement
 from gearlang.cad.racks import rack_solid
 from gearlang.cad.solids import gear_solid
@@ -80,7 +83,7 @@ def build_parts(layout: Layout, angle: float = 0.0, cache: SolidCache | None = N
                 parts.append(Part(p.name, p.body, p.kind, wave_body(layout, p, pose, cache),
                                   colours[p.name], list(p.gears)))
                 continue
-        shape = _body_shape(layout, p, x, y, turn, cache)
+        shape = _body_shape(layout, p, x, y, turn, cache, angle)
         if shape is not None:
             parts.append(Part(p.name, p.body, p.kind, shape, colours[p.name], list(p.gears)))
     return parts
@@ -93,16 +96,24 @@ def body_colours(layout: Layout) -> dict[str, tuple[float, float, float]]:
             for p in layout.bodies.values()}
 
 
-def tilted(shape: TopoDS_Shape, x: float, y: float, apex: float, sigma: float) -> TopoDS_Shape:
-    """Turn a placed bevel gear by -Sigma about the y axis through the common apex."""
+def tilted(shape: TopoDS_Shape, x: float, y: float, apex: float, sigma: float,
+           azimuth: float = 0.0) -> TopoDS_Shape:
+    """Turn a placed bevel gear by -Sigma about the y axis through the common apex, then by
+    `azimuth` about the axle (x, y) (a differential's pinion at its place on the case)."""
     from OCP.TopLoc import TopLoc_Location
     trsf = gp_Trsf()
     trsf.SetRotation(gp_Ax1(gp_Pnt(x, y, apex), gp_Dir(0, 1, 0)), -sigma)
+    if azimuth:
+        turn = gp_Trsf()
+        turn.SetRotation(gp_Ax1(gp_Pnt(x, y, 0), gp_Dir(0, 0, 1)), azimuth)
+        trsf = turn.Multiplied(trsf)
     return shape.Moved(TopLoc_Location(trsf))
 
 
 def gear_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, turn: float,
-                  cache: SolidCache) -> TopoDS_Shape:
+                  cache: SolidCache, angle: float = 0.0) -> TopoDS_Shape:
+    """One gear of body `p` posed at (x, y, turn); a bevel-placed one turned about the
+    apex as its orientation at input angle `angle` says (gearlang.cad.bevel_layout)."""
     spec = layout.specs[gear]
     if gear in layout.cones:
         from gearlang.cad.bevel import bevel_solid
@@ -112,7 +123,8 @@ def gear_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, t
             cache.solids[key] = bevel_solid(spec, delta)
         shape = cache.solids[key]
         shape = placed(shape, x, y, gear_height(layout, p, gear), p.phase[gear] + turn)
-        return shape if p.tilt is None else tilted(shape, x, y, *p.tilt)
+        o = orientation_at(layout, p, angle)
+        return shape if o is None else tilted(shape, x, y, o.apex, o.tilt, o.azimuth)
     if gear in layout.noncircular:
         from gearlang.cad.noncircular import noncircular_solid
         key = layout.noncircular[gear]
@@ -127,15 +139,15 @@ def gear_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, t
 def gear_height(layout: Layout, p: Placement, gear: str) -> float:
     """Height of the gear's bottom face on its axis; a tilted bevel gear's is set by the
     common apex (its own apex r / tan(delta) above it) before the tilt."""
-    if p.tilt is not None and gear in layout.cones:
-        return p.tilt[0] - layout.specs[gear].pitch_radius / math.tan(layout.cones[gear])
+    if p.orient is not None and gear in layout.cones:
+        return p.orient.apex - layout.specs[gear].pitch_radius / math.tan(layout.cones[gear])
     return p.z[gear]
 
 
 def _body_shape(layout: Layout, p: Placement, x: float, y: float, turn: float,
-                cache: SolidCache) -> TopoDS_Shape | None:
+                cache: SolidCache, angle: float = 0.0) -> TopoDS_Shape | None:
     if p.gears:
-        shapes = [gear_instance(layout, p, g, x, y, turn, cache) for g in p.gears]
+        shapes = [gear_instance(layout, p, g, x, y, turn, cache, angle) for g in p.gears]
         if len(shapes) == 1:
             return shapes[0]
         return _compound_body(layout, p, shapes, x, y)
@@ -174,7 +186,7 @@ def hub_size(layout: Layout, p: Placement) -> Cylinder:
 
 def carrier_size(layout: Layout, p: Placement) -> CarrierSize | None:
     """The plate and pins of carrier `p`, sized by its first planet; None without planets."""
-    planets = [q for q in layout.bodies.values() if q.carrier == p.name]
+    planets = [q for q in layout.bodies.values() if q.carrier == p.name and q.orient is None]
     if not planets:
         return None
     gear = planets[0].gears[0]
@@ -221,7 +233,12 @@ def _compound_body(layout: Layout, p: Placement, shapes: list[TopoDS_Shape], x: 
 
 
 def _carrier(layout: Layout, p: Placement, x: float, y: float, turn: float) -> TopoDS_Shape | None:
-    """A plate under the planets with one pin per planet, turned with the carrier."""
+    """A plate under the planets with one pin per planet, turned with the carrier; a
+    differential case when the planets are bevel pinions."""
+    case = case_size(layout, p)
+    if case is not None:
+        from gearlang.cad.bevel_case import bevel_case_shape
+        return placed(bevel_case_shape(case), x, y, 0.0, turn)
     size = carrier_size(layout, p)
     return None if size is None else placed(carrier_shape(*size), x, y, 0.0, turn)
 

@@ -82,9 +82,8 @@ def check_pair(layout: Layout, pair: PairFigures, ia: str, ib: str, angle: float
     if pair.kind is MeshKind.BEVEL:
         from gearlang.cad.assembly import SolidCache, gear_instance
         cache = SolidCache()
-        (xa, ya, ta), (xb, yb, tb) = pose[ia], pose[ib]
-        solid_a = gear_instance(layout, pa, pair.a, xa, ya, ta, cache)
-        solid_b = gear_instance(layout, pb, pair.b, xb, yb, tb, cache)
+        solid_a = gear_instance(layout, pa, pair.a, xa, ya, ta, cache, angle)
+        solid_b = gear_instance(layout, pb, pair.b, xb, yb, tb, cache, angle)
         return PairReport(ia, ib, angle, check_mesh(solid_a, solid_b), 0.0)
     kinds = (layout.train.gears[pair.a].kind, layout.train.gears[pair.b].kind)
     if GearKind.RACK in kinds:

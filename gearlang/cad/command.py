@@ -138,18 +138,10 @@ def prepare(model: Model, train: Train, state: str | None = None):
 
 
 def _bevel_ratios(layout) -> None:
-    """A tilted bevel gear turns about its own axis: w_b = -w_a z_a / z_b in its frame
-    (surface speeds match at the heel pitch point)."""
-    from gearlang.model import MeshKind
-    for pair in layout.pairs:
-        if pair.kind is not MeshKind.BEVEL:
-            continue
-        pa = next(p for p in layout.bodies.values() if pair.a in p.gears)
-        pb = next(p for p in layout.bodies.values() if pair.b in p.gears)
-        up, down = (pa, pb) if pb.tilt is not None else (pb, pa)
-        g_up = pair.a if up is pa else pair.b
-        g_down = pair.b if up is pa else pair.a
-        down.ratio = -up.ratio * layout.specs[g_up].teeth / layout.specs[g_down].teeth
+    """A bevel-placed body turns about its own axis; rolling at the pitch cones sets its
+    spin (gearlang.cad.bevel_layout.bevel_ratios)."""
+    from gearlang.cad.bevel_layout import bevel_ratios
+    bevel_ratios(layout)
 
 
 def run_cad(args: argparse.Namespace) -> int:

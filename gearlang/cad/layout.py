@@ -9,6 +9,8 @@ Each relation is kept by rolling, so posing at input angle theta only turns ever
 its speed ratio times theta (and carries planet axes round with their carrier). Copies
 of a planet at 2 pi k / n keep the sun relation by their own phase; the ring relation then
 holds exactly when (N_s + N_r)/n is an integer (Eq. 1.27-1.28), which `check` reports.
+Bodies placed by bevel meshes are turned about the common cone apex
+(gearlang.cad.bevel_layout: orientations, orbiting pinions, their spins and phases).
 No OCP import here.
 """
 
@@ -18,6 +20,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable
 
+from gearlang.cad.bevel_layout import (Orientation, bevel_face_widths, bevel_instances, contact_angles,
+                                       phase_errors, place_bevel)
 from gearlang.cad.mapping import MM, gear_spec
 from gearlang.cad.spec import GearSpec, inverse_involute
 from gearlang.model import BodyKind, GearKind, MeshKind, Train
@@ -116,9 +120,10 @@ class Placement:
     carrier: str | None = None   # for planets: the carrier instance they revolve with
     orbit_angle: float = 0.0     # planets: angle of the axis about the carrier axis
     orbit_radius: float = 0.0
-    ratio: float = 0.0           # speed / input speed (absolute)
+    ratio: float = 0.0           # speed / input speed (absolute; a bevel-placed body's
+                                 # spin about its own axis, a bevel pinion's relative to its carrier)
     placed: bool = False
-    tilt: tuple[float, float] | None = None  # bevel mate: (apex height, shaft angle Sigma)
+    orient: Orientation | None = None  # placed by a bevel mesh: turned about the common apex
     turn: Callable[[float], float] | None = None  # a turn not linear in the input angle
 
 
@@ -134,6 +139,8 @@ class Layout:
     analysis: object = None   # the TrainAnalysis the centre distances came from, if any
     noncircular: dict = field(default_factory=dict)   # gear -> noncircular.NoncircularGear
     waves: dict = field(default_factory=dict)   # flexspline gear -> harmonic.StrainWave
+    # bevel placements in order: (placed instance, its gear, new instance, its gear)
+    bevel_walk: list[tuple[str, str, str, str]] = field(default_factory=list)
 
     def pose(self, angle: float) -> dict[str, tuple[float, float, float]]:
         """(x, y, rotation) of every body instance at input angle `angle` (rad); racks
@@ -210,6 +217,7 @@ def build_layout(train: Train, analysis: object = None) -> Layout:
     layout = Layout(train, specs, pairs, _instances(train), None, analysis=analysis,
                     noncircular=noncircular)
     layout.cones = _bevel_cones(train, specs)
+    specs.update(bevel_face_widths(train, specs, layout.cones))
     _faces(layout)
     _place(layout)
     _phase(layout)
@@ -288,12 +296,8 @@ def _place_mate(layout: Layout, pa: Placement, pb: Placement, pair: PairFigures)
     base_a, _ = _base_of(train, pa.body)
     a_dist = pair.center_distance
     carrier_bodies = {q.body for q in layout.bodies.values() if q.kind is BodyKind.CARRIER}
-    if pair.kind is MeshKind.BEVEL:
-        # apexes meet; b's axis turned by the shaft angle about the y axis through the apex
-        ga = next(g for g in pa.gears if g in (pair.a, pair.b))
-        apex = pa.z.get(ga, 0.0) + layout.specs[ga].pitch_radius / math.tan(layout.cones[ga])
-        pb.x, pb.y, pb.placed = pa.x, pa.y, True
-        pb.tilt = (apex, _shaft_angle(layout, pair))
+    if pair.kind is MeshKind.BEVEL:   # apexes meet; b turned by the shaft angle about it
+        place_bevel(layout, pa, pb, pair, _shaft_angle(layout, pair))
         return
     if pb.kind is BodyKind.RACK or pa.kind is BodyKind.RACK:
         if pb.kind is BodyKind.RACK:
@@ -435,7 +439,7 @@ def _phase(layout: Layout) -> None:
 
 def _adjacent(pa: Placement, pb: Placement, pair: PairFigures) -> bool:
     if pair.kind is MeshKind.BEVEL:
-        return (pa.tilt is None) != (pb.tilt is None)
+        return True   # every instance pair of a bevel mesh shares the apex
     d = math.hypot(pa.x - pb.x, pa.y - pb.y)
     return abs(d - pair.center_distance) < 1e-6 * max(1.0, pair.center_distance)
 
@@ -448,9 +452,9 @@ def _mate_phase(layout: Layout, pa: Placement, a: str, phi_a: float, pb: Placeme
     if gb.kind is GearKind.RACK or ga.kind is GearKind.RACK:
         return 0.0  # racks are phased by their x offset (see rack_offset)
     if pair.kind is MeshKind.BEVEL:
-        # contact in the plane of both axes: angle 0 of the upright gear, local angle pi of
-        # the tilted one; a tooth of one in a space of the other (u_a + u_b = 1/2)
-        g_a, g_b = (0.0, math.pi) if pa.tilt is None else (math.pi, 0.0)
+        # contact on the pitch line in the plane of both axes (local angles g_a, g_b); a
+        # tooth of one in a space of the other (u_a + u_b = 1/2)
+        g_a, g_b = contact_angles(pa, pb)
         u = _u(g_a, phi_a, sa.teeth)
         return g_b - (0.5 - u) * 2 * math.pi / sb.teeth
     if sb.internal:        # a pinion inside ring b; contact on the ray from b's centre to a
@@ -467,7 +471,8 @@ def _mate_phase(layout: Layout, pa: Placement, a: str, phi_a: float, pb: Placeme
 
 def assembly_condition(layout: Layout) -> list[tuple[str, float]]:
     """For every internal mesh with planet copies: the phase error (in pitches) of each
-    copy against the ring; 0 when Eq. 1.28 holds."""
+    copy against the ring, 0 when Eq. 1.28 holds; then every bevel pinion on a carrier
+    against both side gears (gearlang.cad.bevel_layout.phase_errors)."""
     out = []
     for pair in layout.pairs:
         if pair.kind is not MeshKind.INTERNAL:
@@ -481,15 +486,13 @@ def assembly_condition(layout: Layout) -> list[tuple[str, float]]:
                 ur = _u(gamma, pr.phase[ring], layout.specs[ring].teeth)
                 err = (up - ur + 0.5) % 1.0 - 0.5
                 out.append((pp.name, err))
-    return out
+    return out + phase_errors(layout)
 
 
 def mesh_instances(layout: Layout, pair: PairFigures) -> list[tuple[str, str]]:
     from gearlang.model import MeshKind
     if pair.kind is MeshKind.BEVEL:
-        a = next(p.name for p in layout.bodies.values() if pair.a in p.gears)
-        b = next(p.name for p in layout.bodies.values() if pair.b in p.gears)
-        return [(a, b)]
+        return bevel_instances(layout, pair)
     out = []
     for pa in layout.bodies.values():
         if pair.a not in pa.gears:
