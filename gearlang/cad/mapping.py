@@ -67,24 +67,31 @@ def cad_diagnostics(train: Train) -> list[Diagnostic]:
 
 
 def _bevel_trains(train: Train) -> list[Diagnostic]:
-    """The CAD layout tilts one bevel mate about one axis: a gear in two bevel meshes (a
-    differential's pinion) or bevel planets would be placed wrongly, so they are refused."""
-    bevel = [m for m in train.meshes if m.kind is MeshKind.BEVEL]
-    count: dict[str, int] = {}
-    for mesh in bevel:
-        for name in (mesh.a, mesh.b):
-            count[name] = count.get(name, 0) + 1
+    """A bevel gear in several bevel meshes (a differential's pinion) has one pitch cone:
+    tan(delta) = sin(Sigma) / (z_mate / z + cos(Sigma)) must agree in all of them (unequal
+    side gears at 90 deg would need two cones on one pinion), else it cannot be built."""
+    cones: dict[str, list[tuple[float, object]]] = {}
+    for mesh in train.meshes:
+        if mesh.kind is not MeshKind.BEVEL:
+            continue
+        teeth = [_number(train.gears[n].teeth, train) for n in (mesh.a, mesh.b)]
+        sigma = _number(mesh.shaft_angle, train) if mesh.shaft_angle is not None else math.pi / 2
+        if None in teeth or sigma is None:
+            continue
+        for own, mate, name in ((teeth[0], teeth[1], mesh.a), (teeth[1], teeth[0], mesh.b)):
+            cones.setdefault(name, []).append((math.atan2(math.sin(sigma), mate / own + math.cos(sigma)), mesh))
     out: list[Diagnostic] = []
-    for mesh in bevel:
-        shared = [n for n in (mesh.a, mesh.b) if count[n] > 1]
-        if shared:
+    for name, found in cones.items():
+        (first, _), rest = found[0], found[1:]
+        clash = next((mesh for delta, mesh in rest if abs(delta - first) > 1e-9), None)
+        if clash is not None:
             out.append(error(
-                "cad-unsupported-mesh", f"the CAD commands build a bevel pair on its own; "
-                f"`{shared[0]}` is in {count[shared[0]]} bevel meshes (a differential)",
-                mesh.span, labels=[Label(train.gears[shared[0]].span, f"`{shared[0]}` declared here")],
-                help="the analysis covers bevel differentials; the CAD commands build a single "
-                     "straight bevel pair"))
-            break
+                "cad-unsupported-mesh", f"`{name}` would need two pitch cones "
+                f"({math.degrees(first):.4g} deg and {math.degrees(next(d for d, m in rest if m is clash)):.4g} deg) "
+                f"in its bevel meshes", clash.span,
+                labels=[Label(train.gears[name].span, f"`{name}` declared here")],
+                help="give its bevel mates equal tooth counts at equal shaft angles (a "
+                     "differential's side gears alike); the analysis still covers it"))
     return out
 
 
