@@ -42,7 +42,7 @@ PLACE_MM = 1e-6
 # test_codegen_refuses_what_cad_refuses checks that they are refused, for that reason only
 REFUSED: dict[str, str] = {}   # noncircular.gear is built since the noncircular branch
 # stdlib components whose `// example:` train the CAD commands refuse, and why
-REFUSED_COMPONENTS = {"stdlib/differential/bevel_differential.gear": "cad-unsupported-mesh"}
+REFUSED_COMPONENTS: dict[str, str] = {}
 EXAMPLES = [str(p.relative_to(ROOT)) for p in sorted((ROOT / "examples").rglob("*.gear"))]
 STDLIB = sorted((ROOT / "stdlib").rglob("*.gear"))
 

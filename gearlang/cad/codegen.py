@@ -4,8 +4,8 @@ The script opens with the parameters (one GearSpec's fields per gear, one record
 instance: its axis, speed ratio, gears with face heights and phases, and the few numbers
 of a hub, carrier or shaft), then the functions that pose and build the bodies from them,
 then the CAD room's own geometry code pasted in (spec, bspline, profile, occ, gear2d,
-solids, bevel, racks, export, wave, flexspline and the placing helpers of assembly: they
-import only numpy, scipy, OCP, build123d and each other). Sizes and the placing code are assembly's own; the
+solids, bevel, racks, noncircular, export, wave, flexspline, bevel_case and the placing
+helpers of assembly: they import only numpy, scipy, OCP, build123d and each other). Sizes and the placing code are assembly's own; the
 pose and what each body is made of are restated in the script (layout and assembly import
 gearlang, so they cannot be pasted), and tests/test_cad_codegen.py holds the script to
 `build_parts` body for body, at rest and posed.
@@ -19,6 +19,7 @@ import re
 from pathlib import Path
 
 from gearlang.cad.assembly import body_colours, carrier_size, gear_height, hub_size, shaft_size
+from gearlang.cad.bevel_layout import case_size
 from gearlang.cad.layout import Layout, Placement
 from gearlang.cad.mapping import MM
 from gearlang.cad.noncircular_map import driver
@@ -27,9 +28,9 @@ from gearlang.model import BodyKind, GearKind
 
 # whole modules, in dependency order, then single objects of modules that import gearlang
 _MODULES = ["spec", "bspline", "profile", "occ", "gear2d", "solids", "bevel", "racks", "noncircular",
-            "export", "wave", "flexspline"]
+            "export", "wave", "flexspline", "bevel_case"]
 _OBJECTS = [("assembly", ["Part", "placed", "cylinder", "tilted", "fused", "carrier_shape"]),
-            ("verify", ["volume"]), ("command", ["parse_angle"])]
+            ("bevel_layout", ["BevelCase"]), ("verify", ["volume"]), ("command", ["parse_angle"])]
 
 _BUILD = '''
 
@@ -95,13 +96,18 @@ def body_shape(name: str, angle: float):
     shapes = []
     for gear, (z, phase) in body.get("gears", {}).items():
         shape = placed(gear_shape(gear), x, y, z, 0.0 if gear in RACKS else phase + turn)
-        if "tilt" in body and gear in CONES:   # a bevel mate: turned about the common apex
-            shape = tilted(shape, x, y, *body["tilt"])
+        if "orient" in body and gear in CONES:   # a bevel mate: turned about the common apex
+            apex, tilt, azimuth = body["orient"]
+            if "orbit" in body:                  # a pinion rides round with its case
+                azimuth += BODIES[body["orbit"][0]]["ratio"] * angle
+            shape = tilted(shape, x, y, apex, tilt, azimuth)
         shapes.append(shape)
     if "hub" in body:
         return fused([placed(cylinder(*body["hub"]), x, y, 0.0, 0.0)] + shapes)
     if shapes:
         return shapes[0]
+    if "case" in body:    # a differential case: hub, cross pins, ring
+        return placed(bevel_case_shape(BevelCase(*body["case"])), x, y, 0.0, turn)
     if "plate" in body:   # a carrier
         pins = body["pin"], body["pin_orbit"], body["pin_angles"]
         return placed(carrier_shape(body["plate"], *pins), x, y, 0.0, turn)
@@ -254,12 +260,16 @@ def _body_fields(layout: Layout, p: Placement, colour: tuple[float, float, float
         entries = ", ".join(f"{g!r}: {_floats((gear_height(layout, p, g), 0.0 if g in racks else p.phase[g]))}"
                             for g in p.gears)
         fields.append(f"gears={{{entries}}}")
-        if p.tilt is not None:
-            fields.append(f"tilt={_floats(p.tilt)}")
+        if p.orient is not None:
+            o = p.orient
+            fields.append(f"orient={_floats((o.apex, o.tilt, o.azimuth))}")
         if len(p.gears) > 1:
             fields.append(f"hub={_floats(hub_size(layout, p))}")
     elif any(f.startswith("plug=") for f in fields):
         pass
+    elif p.kind is BodyKind.CARRIER and case_size(layout, p) is not None:
+        case = case_size(layout, p)
+        fields.append(f"case={_floats(case[:-1])[:-1]}, {_floats(case.azimuths)})")
     elif p.kind is BodyKind.CARRIER:
         size = carrier_size(layout, p)
         if size is None:
@@ -332,7 +342,10 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
               "# body instances, in build order. axis: (x, y) mm at input angle 0; ratio: turn per",
               "# radian of input (a rack's slide: mm per radian along x); orbit: a planet's (carrier,",
               "# radius mm, angle rad at input angle 0); gears: {gear: (bottom face z mm, phase rad)};",
-              "# tilt: a bevel mate's (apex height mm, shaft angle rad) about the y axis; hub, shaft:",
+              "# orient: a bevel mate's (apex height mm, tilt, azimuth rad): turned by -tilt about the",
+              "# y axis through the apex, then by azimuth (plus its case's turn) about the axle; a",
+              "# pinion's ratio is its spin relative to its case; case: a differential case's",
+              "# BevelCase numbers (mm, rad); hub, shaft:",
               "# (radius, z0, height) mm on the axis; a carrier's plate and pin: the same, and its pins at",
               "# pin_orbit mm from the axis at pin_angles (rad) at input angle 0; wave: a flexspline's",
               "# wave generator and (bore, neutral line radius, amplitude w0) mm of its deformation;",
