@@ -215,3 +215,12 @@ def test_refusals_left():
     compilation = compile_text(text, "t.gear")
     found = [d for d in cad_diagnostics(compilation.model.trains[0]) if d.code == "cad-unsupported-mesh"]
     assert found and found[0].span.line == 12 and "two pitch cones" in found[0].message
+
+
+def test_crowded_pinions_are_refused():
+    """4 pinions of 16 teeth on 16-tooth side gears: pitch cones of 45 deg, tip cones of
+    45 + atan(2 / 22.6) = 50.1 deg, so neighbours 90 deg apart overlap by 10.1 deg (by hand)."""
+    layout = _layout(side=16, pinion=16, n=4)
+    found = [d for d in layout_diagnostics(layout) if d.code == "planet-clearance"]
+    assert found and "10.1 deg" in found[0].message
+    assert not [d for d in layout_diagnostics(_layout(n=4)) if d.code == "planet-clearance"]

@@ -154,6 +154,29 @@ def bevel_ratios(layout) -> None:
         pb.ratio = rel_b if pb.carrier else rel_b + w_c * local_axes(pb.orient)[2][2]
 
 
+def crowded(layout) -> list[tuple[str, float]]:
+    """(body, gap) for bevel pinions on a carrier whose neighbours' tip cones overlap: axes
+    gamma apart, cos(gamma) = cos^2(t) + sin^2(t) cos(2 pi / n), against twice the tip cone
+    angle delta + atan(h_a / A) (heel addendum over the cone distance); gap < 0 collides."""
+    out = []
+    seen = set()
+    for p in layout.bodies.values():
+        if p.orient is None or p.carrier is None or p.body in seen:
+            continue
+        seen.add(p.body)
+        copies = [q for q in layout.bodies.values() if q.body == p.body]
+        if len(copies) < 2:
+            continue
+        gear = p.gears[0]
+        spec, delta = layout.specs[gear], layout.cones[gear]
+        tip = delta + math.atan((spec.tip_radius - spec.pitch_radius) * math.sin(delta) / spec.pitch_radius)
+        t = p.orient.tilt
+        gamma = math.acos(max(-1.0, min(1.0, math.cos(t) ** 2 + math.sin(t) ** 2 * math.cos(2 * math.pi / len(copies)))))
+        if gamma - 2 * tip <= 0:
+            out.append((p.body, gamma - 2 * tip))
+    return out
+
+
 def problems(layout) -> list[tuple[str, str]]:
     """(body, why) for bevel placements the CAD room cannot build: a body off the upright
     axis with other gears or non-bevel meshes, or a carried pinion whose mates are not on
@@ -243,6 +266,12 @@ def bevel_diagnostics(layout) -> list:
                              label="this bevel gear",
                              help=f"give it a face width of at most a third of the cone distance, "
                                   f"`face_width = {math.floor(cone / 3 * 10) / 10:g}mm`"))
+    for body, gap in crowded(layout):
+        out.append(error("planet-clearance", f"the {len([q for q in layout.bodies.values() if q.body == body])} "
+                         f"bevel pinions `{body}` would collide: neighbouring tip cones overlap by "
+                         f"{math.degrees(-gap):.3g} deg", train.bodies[body].span,
+                         label="these pinions",
+                         help="use fewer pinions, or fewer pinion teeth against the side gears"))
     for body, why in problems(layout):
         mesh = next((m for m in train.meshes if m.kind is MeshKind.BEVEL and body in
                      {train.gears[m.a].body, train.gears[m.b].body}), None)
