@@ -178,8 +178,9 @@ def test_unspaced_pinions_show_their_phase_error():
 @pytest.mark.slow
 def test_differential_builds_and_meshes_clean(held_right):
     """Every solid valid; the pinion phased only by the spacing condition meshes both side
-    gears without interference, touching; the case clears the gears; a pinion turned half a
-    pitch (negative control) interferes."""
+    gears without interference, touching, at two input angles (`gearlang cad --check` runs
+    every pinion at three); the case clears the gears; a pinion turned half a pitch
+    (negative control) interferes."""
     parts = {p.name: p for p in build_parts(held_right, 0.0)}
     assert sorted(parts) == ["diff.carrier", "diff.left", "diff.pinion[1]", "diff.pinion[2]", "diff.right"]
     for part in parts.values():
@@ -188,8 +189,9 @@ def test_differential_builds_and_meshes_clean(held_right):
     for name in ("diff.left", "diff.pinion[2]"):
         assert check_mesh(case, parts[name].shape).overlap_volume < 1e-9, name
     pairs = {(p.a, p.b): p for p in held_right.pairs}
-    for (a, b), (ia, ib) in ((("diff.pinion", "diff.right"), ("diff.pinion[2]", "diff.right")),):
-        report = check_pair(held_right, pairs[(a, b)], ia, ib, 0.2)
+    for (a, b), (ia, ib), angle in ((("diff.pinion", "diff.right"), ("diff.pinion[2]", "diff.right"), 0.2),
+                                    (("diff.left", "diff.pinion"), ("diff.left", "diff.pinion[2]"), 0.45)):
+        report = check_pair(held_right, pairs[(a, b)], ia, ib, angle)
         assert report.ok, report
     wrong = copy.deepcopy(held_right)
     wrong.bodies["diff.pinion[2]"].phase["diff.pinion"] += math.pi / 10   # half of 36 deg

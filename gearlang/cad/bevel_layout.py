@@ -168,6 +168,8 @@ def crowded(layout) -> list[tuple[str, float]]:
         if len(copies) < 2:
             continue
         gear = p.gears[0]
+        if gear not in layout.cones:
+            continue   # refused by `problems`
         spec, delta = layout.specs[gear], layout.cones[gear]
         tip = delta + math.atan((spec.tip_radius - spec.pitch_radius) * math.sin(delta) / spec.pitch_radius)
         t = p.orient.tilt
@@ -231,6 +233,8 @@ def case_size(layout, p) -> BevelCase | None:
         return None
     first = planets[0]
     gear = first.gears[0]
+    if gear not in layout.cones:
+        return None
     spec, delta = layout.specs[gear], layout.cones[gear]
     cone = spec.pitch_radius / math.sin(delta)
     heel = spec.pitch_radius / math.tan(delta)
