@@ -41,12 +41,6 @@ PLACE_MM = 1e-6
 # what both `gearlang cad` and `gearlang codegen` refuse), with the reason;
 # test_codegen_refuses_what_cad_refuses checks that they are refused, for that reason only
 REFUSED: dict[str, str] = {}   # noncircular.gear is built since the noncircular branch
-# stdlib components whose `// example:` train the CAD commands refuse, and why
-# (planets meshing planets: layout._place puts the second planet of a pair on a fixed axis,
-# off its carrier, and the ring off the main axis; hidden while component trains posed with
-# zero speed ratios, the precheck now finds the interference when they turn)
-REFUSED_COMPONENTS = {"stdlib/planetary/double_planet.gear": "cad-mesh-interference",
-                      "stdlib/planetary/ravigneaux.gear": "cad-mesh-interference"}
 EXAMPLES = [str(p.relative_to(ROOT)) for p in sorted((ROOT / "examples").rglob("*.gear"))]
 STDLIB = sorted((ROOT / "stdlib").rglob("*.gear"))
 
@@ -102,8 +96,6 @@ def _cases() -> list:
             tag, skip = "no-train-or-component", "declares no train or component: nothing to build"
         elif users:
             tag, skip = f"built-by-{'+'.join(users)}", f"an example builds it already: {', '.join(users)}"
-        elif name in REFUSED_COMPONENTS:
-            tag, skip = f"refused-{REFUSED_COMPONENTS[name]}", "the CAD commands refuse its example"
         else:
             cases.append(pytest.param(name, _component_example(path), id=f"{name}[its example]"))
             continue
@@ -351,12 +343,3 @@ def _geometry(step: Path) -> tuple[list[str], list[str]]:
     tail = next(i for i, line in enumerate(lines) if "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION" in line)
     return lines[:tail], sorted(line.split("=", 1)[1] for line in lines[tail:] if "COLOUR_RGB" in line)
 
-
-@pytest.mark.parametrize("path", sorted(REFUSED_COMPONENTS))
-def test_refused_component_examples_are_refused(path: str) -> None:
-    model = _compile(_component_example(ROOT / path))
-    for train in model.trains:
-        found = set(_errors(cad_diagnostics(train)))
-        if not found:
-            found = set(_errors(layout_diagnostics(prepare(model, train))))
-        assert REFUSED_COMPONENTS[path] in found

@@ -168,11 +168,12 @@ class Cylinder(NamedTuple):
 
 class CarrierSize(NamedTuple):
     """A carrier in its own frame (mm, rad): a plate under the planets and one pin per
-    planet at `orbit` from the axis, at the planets' angles at input angle 0."""
+    planet at its orbit radius (two radii for double planets), at the planets' angles at
+    input angle 0."""
 
     plate: Cylinder
     pin: Cylinder
-    orbit: float
+    orbit: tuple[float, ...]
     pin_angles: tuple[float, ...]
 
 
@@ -185,7 +186,8 @@ def hub_size(layout: Layout, p: Placement) -> Cylinder:
 
 
 def carrier_size(layout: Layout, p: Placement) -> CarrierSize | None:
-    """The plate and pins of carrier `p`, sized by its first planet; None without planets."""
+    """The plate and pins of carrier `p`, sized by its first planet (the pins by the
+    smallest root); None without planets."""
     planets = [q for q in layout.bodies.values() if q.carrier == p.name and q.orient is None]
     if not planets:
         return None
@@ -194,11 +196,11 @@ def carrier_size(layout: Layout, p: Placement) -> CarrierSize | None:
     z_face = planets[0].z[gear]
     thickness = max(0.3 * spec.face_width, 2 * spec.module)
     gap = 0.1 * spec.face_width
-    pin = 0.35 * spec.root_radius
-    orbit = planets[0].orbit_radius
-    return CarrierSize(Cylinder(orbit + 1.2 * pin, z_face - gap - thickness, thickness),
+    pin = 0.35 * min(layout.specs[q.gears[0]].root_radius for q in planets)
+    orbits = tuple(q.orbit_radius for q in planets)
+    return CarrierSize(Cylinder(max(orbits) + 1.2 * pin, z_face - gap - thickness, thickness),
                        Cylinder(pin, z_face - gap - thickness / 2, gap + thickness / 2),
-                       orbit, tuple(q.orbit_angle for q in planets))
+                       orbits, tuple(q.orbit_angle for q in planets))
 
 
 def shaft_size(layout: Layout) -> Cylinder:
@@ -220,9 +222,12 @@ def fused(shapes: list[TopoDS_Shape]) -> TopoDS_Shape:
     return result
 
 
-def carrier_shape(plate: Cylinder, pin: Cylinder, orbit: float, pin_angles: tuple[float, ...]) -> TopoDS_Shape:
-    """The plate with its pins fused on, in the carrier's own frame."""
-    pins = [placed(cylinder(*pin), orbit * math.cos(a), orbit * math.sin(a), 0.0, 0.0) for a in pin_angles]
+def carrier_shape(plate: Cylinder, pin: Cylinder, orbit: tuple[float, ...],
+                  pin_angles: tuple[float, ...]) -> TopoDS_Shape:
+    """The plate with its pins fused on, in the carrier's own frame (pin k at radius
+    orbit[k], angle pin_angles[k])."""
+    pins = [placed(cylinder(*pin), r * math.cos(a), r * math.sin(a), 0.0, 0.0)
+            for r, a in zip(orbit, pin_angles)]
     return fused([cylinder(*plate)] + pins)
 
 

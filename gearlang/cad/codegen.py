@@ -275,7 +275,7 @@ def _body_fields(layout: Layout, p: Placement, colour: tuple[float, float, float
         if size is None:
             return None
         fields += [f"plate={_floats(size.plate)}", f"pin={_floats(size.pin)}",
-                   f"pin_orbit={size.orbit!r}", f"pin_angles={_floats(size.pin_angles)}"]
+                   f"pin_orbit={_floats(size.orbit)}", f"pin_angles={_floats(size.pin_angles)}"]
     elif p.kind is BodyKind.SHAFT:
         fields.append(f"shaft={_floats(shaft_size(layout))}")
     else:
@@ -347,7 +347,7 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
               "# pinion's ratio is its spin relative to its case; case: a differential case's",
               "# BevelCase numbers (mm, rad); hub, shaft:",
               "# (radius, z0, height) mm on the axis; a carrier's plate and pin: the same, and its pins at",
-              "# pin_orbit mm from the axis at pin_angles (rad) at input angle 0; wave: a flexspline's",
+              "# pin_orbit (radius mm of each pin) at pin_angles (rad) at input angle 0; wave: a flexspline's",
               "# wave generator and (bore, neutral line radius, amplitude w0) mm of its deformation;",
               "# plug: a wave generator's (bore, neutral, w0, face width, z0) mm",
               "BODIES = {"]

@@ -23,6 +23,7 @@ from typing import Callable
 from gearlang.cad.bevel_layout import (Orientation, bevel_face_widths, bevel_instances, contact_angles,
                                        phase_errors, place_bevel)
 from gearlang.cad.mapping import MM, gear_spec
+from gearlang.cad.planet_layout import place_planet_mate
 from gearlang.cad.spec import GearSpec, inverse_involute
 from gearlang.model import BodyKind, GearKind, MeshKind, Train
 
@@ -305,6 +306,10 @@ def _place_mate(layout: Layout, pa: Placement, pb: Placement, pair: PairFigures)
         else:
             pb.x, pb.y = pa.x, pa.y + a_dist
         pb.placed = True
+        return
+    if base_b in carrier_bodies and base_b == base_a and pa.carrier is not None:
+        # a planet meshing a planet of the same carrier (double planet, Ravigneaux)
+        place_planet_mate(layout, pa, pb, pair, _copies(layout, pa.body), _copies(layout, pb.body))
         return
     if base_b in carrier_bodies and base_b != base_a:
         # a planet: its carrier is coaxial with the central gear; copies at 2 pi k / n
