@@ -28,7 +28,7 @@ from gearlang.model import BodyKind, GearKind
 
 # whole modules, in dependency order, then single objects of modules that import gearlang
 _MODULES = ["spec", "bspline", "profile", "occ", "gear2d", "solids", "bevel", "racks", "noncircular",
-            "export", "wave", "flexspline", "bevel_case"]
+            "step_writer", "export", "wave", "flexspline", "bevel_case"]
 _OBJECTS = [("assembly", ["Part", "placed", "cylinder", "tilted", "fused", "carrier_shape"]),
             ("bevel_layout", ["BevelCase"]), ("verify", ["volume"]), ("command", ["parse_angle"])]
 

@@ -1,9 +1,11 @@
 """Export: STEP as a named assembly (one labelled, coloured child per body), STL, glTF.
 
-The output's suffix picks the format. STEP is written here on OCP directly: an XCAF
-document with one component per part (parts sharing a solid, such as planets, share one
-product), names and colours, transferred by STEPCAFControl without pcurves (see
-`write_step`). STL and glTF go through build123d.
+The output's suffix picks the format. STEP is written by our own writer
+(gearlang/cad/step_writer.py: the B-rep walked once, entities as text, no pcurves), or,
+for geometry it does not write, by OCCT on OCP directly: an XCAF document with one
+component per part (parts sharing a solid, such as planets, share one product), names
+and colours, transferred by STEPCAFControl (see `write_step`). STL and glTF go through
+build123d.
 """
 
 from __future__ import annotations
@@ -46,14 +48,29 @@ def export(parts: list[Part], name: str, path: str | Path) -> str:
     return kind
 
 
-def write_step(parts: list[Part], name: str, path: str | Path, pcurves: bool = True) -> None:
-    """STEP AP214 (millimetres) of `parts` as the assembly `name`, the same content
-    build123d's export_step writes, without its per-node Python work.
+def write_step(parts: list[Part], name: str, path: str | Path, pcurves: bool | None = None) -> str:
+    """STEP AP214 (millimetres) of `parts` as the assembly `name`; returns the writer
+    used, "gearlang" or "occt".
 
-    `pcurves=False` (`write.surfacecurve.mode` 0) leaves out the curves on surfaces, all
-    redundant here (straight lines in a swept face's parameters, the edge itself on a
-    planar cap): the file halves and writing takes a third less, but OCCT's reader then
-    rebuilds them and reads 35-60 % slower, so they are written by default."""
+    By default (`pcurves=None`) our writer, 2-3x faster than OCCT's, whose files OCCT
+    also reads faster (shared points and curves; benchmarks/README.md "cad"); geometry it
+    does not write (step_writer.Unsupported) goes to OCCT's writer with pcurves.
+    `pcurves=True` / `False` asks for OCCT's writer with / without the curves on surfaces
+    (`write.surfacecurve.mode`; without them OCCT's reader rebuilds them, 35-60 % slower)."""
+    if pcurves is None:
+        from gearlang.cad.step_writer import Unsupported, write_own_step
+        try:
+            write_own_step(parts, name, path)
+            return "gearlang"
+        except Unsupported:
+            pcurves = True
+    _occt_step(parts, name, path, pcurves)
+    return "occt"
+
+
+def _occt_step(parts: list[Part], name: str, path: str | Path, pcurves: bool) -> None:
+    """OCCT's STEPCAFControl writer on an XCAF document: the same content build123d's
+    export_step writes, without its per-node Python work."""
     from OCP.APIHeaderSection import APIHeaderSection_MakeHeader
     from OCP.IFSelect import IFSelect_ReturnStatus
     from OCP.Interface import Interface_Static
