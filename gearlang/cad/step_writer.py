@@ -276,7 +276,8 @@ def _placement(trsf) -> tuple[tuple, tuple, tuple]:
 def step_text(parts, name: str) -> str:
     """The whole file for `parts` (objects with .name, .shape, .color) as assembly `name`.
     Parts that share a solid (TShape, as planets do) and a colour share one product,
-    named after the first; each part is one placed, named instance of its product."""
+    named after their body (planet[1..3]: `planet`) or, of several bodies, the first;
+    each part is one placed instance of its product under the part's name."""
     out = _StepEntities()
     app = out.add("APPLICATION_CONTEXT('core data for automotive mechanical design processes')")
     out.add(f"APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#{app})")
@@ -302,12 +303,15 @@ def step_text(parts, name: str) -> str:
     root_rep = out.add("")   # the assembly's SHAPE_REPRESENTATION, filled in with its placements
     products: list[dict] = []   # one per distinct (solid, colour)
     placements = []
-    for k, part in enumerate(parts, 1):
+    users = [[q for q in parts if tuple(q.color) == tuple(p.color) and q.shape.IsPartner(p.shape)]
+             for p in parts]
+    for k, (part, sharing) in enumerate(zip(parts, users), 1):
         colour = tuple(part.color)
         found = next((p for p in products if p["colour"] == colour and p["shape"].IsPartner(part.shape)), None)
         if found is None:
             breps = [out.solid(s) for s in _part_solids(part.shape.Located(TopLoc_Location()))]
-            pd, pds = product(part.name)
+            bodies = {getattr(q, "body", q.name) for q in sharing}
+            pd, pds = product(part.name if len(sharing) == 1 or len(bodies) > 1 else bodies.pop())
             rep = out.add("ADVANCED_BREP_SHAPE_REPRESENTATION('',(" + ",".join(
                 f"#{b}" for b in [origin, *breps]) + f"),#{context})")
             out.add(f"SHAPE_DEFINITION_REPRESENTATION(#{pds},#{rep})")
