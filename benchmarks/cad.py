@@ -6,9 +6,10 @@ Cases (module 1, 20 deg, 10 mm face): spur 20 and 100 teeth, helical 20 teeth at
 the STEP export of each (gearlang through its own writer, the peers through build123d's
 export_step, each tool's own path); a 3-planet planetary assembly to STEP. The tools
 take turns within every repeat, so load on a shared machine hits them alike. Prints a
-table of medians (s) with the ratio faster peer / gearlang (> 1: gearlang faster), then
-where gearlang's time goes. Peers are optional (`pip install bd_warehouse py_gearworks`,
-the `bench` extra).
+table of medians (s) with the ratio faster peer / gearlang (> 1: gearlang faster), the
+time OCCT's reader takes over each file (a faster writer must not move the cost to
+whoever opens the file), then where gearlang's time goes. Peers are optional
+(`pip install bd_warehouse py_gearworks`, the `bench` extra).
 """
 
 from __future__ import annotations
@@ -84,17 +85,32 @@ def step_export(shape) -> Callable[[], object]:
     from build123d import Compound, Solid, export_step
     out = Path(tempfile.mkdtemp()) / "gear.step"
     obj = Solid(shape) if shape.ShapeType().name == "TopAbs_SOLID" else Compound(shape)
-    return lambda: export_step(obj, str(out))
+    return lambda: (export_step(obj, str(out)), out)[1]
 
 
-def step_ours(shape, pcurves: bool = True) -> Callable[[], object]:
-    """gearlang's STEP path: its writer with the gear as one named, coloured part."""
+def step_ours(shape, pcurves: bool | None = None) -> Callable[[], object]:
+    """gearlang's STEP path: its writer with the gear as one named, coloured part
+    (`pcurves` True/False: OCCT's XCAF writer as before, with or without pcurves)."""
     from gearlang.cad.assembly import Part
     from gearlang.cad.export import write_step
     from gearlang.model import BodyKind
     out = Path(tempfile.mkdtemp()) / "gear.step"
     parts = [Part("gear", "gear", next(iter(BodyKind)), shape, (0.85, 0.33, 0.10))]
-    return lambda: write_step(parts, "gear", out, pcurves=pcurves)
+    return lambda: (write_step(parts, "gear", out, pcurves=pcurves), out)[1]
+
+
+def read_back(path: Path, repeat: int) -> tuple[float, int]:
+    """Median time of OCCT's STEPControl_Reader over a file (read, transfer every root)
+    and the file's entity count."""
+    from OCP.STEPControl import STEPControl_Reader
+
+    def read():
+        reader = STEPControl_Reader()
+        reader.ReadFile(str(path))
+        reader.TransferRoots()
+        return reader.Model().NbEntities()
+    t, entities = median_time(read, repeat)
+    return t, entities
 
 
 def step_breakdown(shape, repeat: int) -> list[tuple[str, float]]:
@@ -119,6 +135,19 @@ def step_breakdown(shape, repeat: int) -> list[tuple[str, float]]:
     return [("writer's shape copy (DirectFaces)", t_copy),
             ("transfer to STEP entities (incl. copy)", statistics.median(transfers)),
             (f"text output ({entities} entities)", statistics.median(writes))]
+
+
+def own_step_breakdown(shape, repeat: int) -> list[tuple[str, float]]:
+    """gearlang's writer: the walk of the B-rep into entity text, and the file write."""
+    from gearlang.cad.assembly import Part
+    from gearlang.cad.step_writer import step_text
+    from gearlang.model import BodyKind
+    out = Path(tempfile.mkdtemp()) / "gear.step"
+    parts = [Part("gear", "gear", next(iter(BodyKind)), shape, (0.85, 0.33, 0.10))]
+    t_text, text = median_time(lambda: step_text(parts, "gear"), repeat)
+    t_write, _ = median_time(lambda: out.write_text(text, encoding="ascii"), repeat)
+    entities = text.count(";\n#") + 1
+    return [(f"B-rep walk + entity text ({entities} entities)", t_text), ("file write", t_write)]
 
 
 def planetary_ours() -> Callable[[], object]:
@@ -206,6 +235,7 @@ def main() -> None:
     peers = {"bd_warehouse": bd_warehouse, "py_gearworks": py_gearworks}
     rows: list[tuple[str, dict[str, object]]] = []
     steps: list[tuple[str, dict[str, object]]] = []
+    reads: list[tuple[str, dict[str, tuple[float, int]]]] = []
     for label, teeth, helix in cases:
         builders = {"gearlang": ours(teeth, helix)}
         builders.update({name: fn for name, make in peers.items() if (fn := make(teeth, helix))})
@@ -215,8 +245,12 @@ def main() -> None:
         exports = {"gearlang": step_ours(built["gearlang"][1])}
         exports.update({name: step_export(r) for name, (_, r) in built.items()
                         if name != "gearlang" and not isinstance(r, Exception)})
-        exports["gearlang, no pcurves"] = step_ours(built["gearlang"][1], pcurves=False)
-        steps.append((f"STEP of {label}", {name: t for name, (t, _) in side_by_side(exports, args.repeat).items()}))
+        exports["gearlang, OCCT writer"] = step_ours(built["gearlang"][1], pcurves=True)
+        exports["gearlang, OCCT writer, no pcurves"] = step_ours(built["gearlang"][1], pcurves=False)
+        written = side_by_side(exports, args.repeat)
+        steps.append((f"STEP of {label}", {name: t for name, (t, _) in written.items()}))
+        files = {name: r for name, (_, r) in written.items() if isinstance(r, Path)}
+        reads.append((label, {name: read_back(path, args.repeat) for name, path in files.items()}))
     planetary = {"gearlang": planetary_ours()}
     for name, make in (("bd_warehouse", planetary_bd_warehouse), ("py_gearworks", planetary_py_gearworks)):
         if (fn := make()) is not None:
@@ -236,15 +270,28 @@ def main() -> None:
         ratio = f"{min(peer) / cells[0]:.2f}x" if peer and isinstance(cells[0], float) else "-"
         shown = [f"{c:.4f}" if isinstance(c, float) else str(c or "-") for c in cells]
         print(f"| {label} | {' | '.join(shown)} | {ratio} |")
-        if "gearlang, no pcurves" in row and peer:
-            t = row["gearlang, no pcurves"]
-            print(f"| {label}, gearlang without pcurves | {t:.4f} | | | {min(peer) / t:.2f}x |")
+        for variant in ("gearlang, OCCT writer", "gearlang, OCCT writer, no pcurves"):
+            if variant in row and peer:
+                t = row[variant]
+                print(f"| {label}, {variant[10:]} | {t:.4f} | | | {min(peer) / t:.2f}x |")
+    print("\nOCCT's reader over each file (STEPControl_Reader: read + transfer), medians, s "
+          "(entities):\n")
+    order = ["gearlang", "gearlang, OCCT writer", "gearlang, OCCT writer, no pcurves",
+             "bd_warehouse", "py_gearworks"]
+    print("| case | " + " | ".join(order) + " |")
+    print("|---|" + "---:|" * len(order))
+    for label, found in reads:
+        cells = [f"{found[n][0]:.4f} ({found[n][1]})" if n in found else "-" for n in order]
+        print(f"| {label} | {' | '.join(cells)} |")
     for label, teeth, helix in cases:
         print(f"\nwhere the time goes, {label}:")
         for what, t in breakdown(teeth, helix, args.repeat):
             print(f"  {what:<40} {t:8.4f}")
         spec_shape = ours(teeth, helix)()
-        print("  STEP of it:")
+        print("  STEP of it, gearlang's writer:")
+        for what, t in own_step_breakdown(spec_shape, args.repeat):
+            print(f"    {what:<38} {t:8.4f}")
+        print("  STEP of it, OCCT's writer (the fallback):")
         for what, t in step_breakdown(spec_shape, args.repeat):
             print(f"    {what:<38} {t:8.4f}")
 

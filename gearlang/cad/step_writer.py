@@ -64,6 +64,7 @@ class _StepEntities:
         self.lines: list[str] = []
         self.shared: dict[str, int] = {}
         self.points: dict[tuple[float, float, float], int] = {}
+        self.knot_texts: dict[tuple, str] = {}
 
     def add(self, text: str) -> int:
         self.lines.append(text)
@@ -118,7 +119,25 @@ class _StepEntities:
             return self.axis(ax3.Location().Coord(), ax3.Direction().Coord(), x.Coord()), False
         return self.axis(ax3.Location().Coord(), x.Crossed(ax3.YDirection()).Coord(), x.Coord()), True
 
+    def knots(self, mults: tuple[int, ...], knots: tuple[float, ...]) -> tuple[str, str]:
+        """'(m1,..)' and '(k1,..)', formatted once per distinct knot vector (a gear's
+        rotated copies of a curve share theirs)."""
+        key = (mults, knots)
+        text = self.knot_texts.get(key)
+        if text is None:
+            text = self.knot_texts[key] = ("(" + ",".join(map(str, mults)) + ")", _step_reals(knots))
+        return text
+
     def curve(self, c) -> int:
+        if isinstance(c, Geom_BSplineCurve):
+            if c.IsRational() or c.IsPeriodic():
+                raise Unsupported("rational or periodic B-spline curve")
+            poles, n = c.Poles(), c.NbKnots() + 1
+            ids = _step_refs(self.pole_ids([poles.Value(i).Coord() for i in range(1, c.NbPoles() + 1)]))
+            mults, knots = self.knots(tuple([c.Multiplicity(i) for i in range(1, n)]),
+                                      tuple([c.Knot(i) for i in range(1, n)]))
+            return self.geom(f"B_SPLINE_CURVE_WITH_KNOTS('',{c.Degree()},({ids}),.UNSPECIFIED.,.F.,.F.,"
+                             f"{mults},{knots},.UNSPECIFIED.)")
         if isinstance(c, Geom_Line):
             pos = c.Position()
             point = self.point(pos.Location().Coord())
@@ -127,16 +146,6 @@ class _StepEntities:
             ax = c.Position()
             a = self.axis(ax.Location().Coord(), ax.Direction().Coord(), ax.XDirection().Coord())
             return self.geom(f"CIRCLE('',#{a},{_step_real(c.Radius())})")
-        if isinstance(c, Geom_BSplineCurve):
-            if c.IsRational() or c.IsPeriodic():
-                raise Unsupported("rational or periodic B-spline curve")
-            poles = c.Poles()
-            ids = _step_refs(self.pole_ids([poles.Value(i).Coord() for i in range(1, c.NbPoles() + 1)]))
-            n = c.NbKnots()
-            mults = ",".join(str(c.Multiplicity(i)) for i in range(1, n + 1))
-            knots = _step_reals([c.Knot(i) for i in range(1, n + 1)])
-            return self.geom(f"B_SPLINE_CURVE_WITH_KNOTS('',{c.Degree()},({ids}),.UNSPECIFIED.,.F.,.F.,"
-                             f"({mults}),{knots},.UNSPECIFIED.)")
         raise Unsupported(f"curve {type(c).__name__}")
 
     def surface(self, s) -> tuple[int, bool]:
@@ -156,13 +165,13 @@ class _StepEntities:
             poles, nv = s.Poles(), s.NbVPoles() + 1
             rows = ["(" + _step_refs(self.pole_ids([poles.Value(i, j).Coord() for j in range(1, nv)])) + ")"
                     for i in range(1, s.NbUPoles() + 1)]
-            nu, nv = s.NbUKnots(), s.NbVKnots()
-            um = ",".join(str(s.UMultiplicity(i)) for i in range(1, nu + 1))
-            vm = ",".join(str(s.VMultiplicity(i)) for i in range(1, nv + 1))
-            uk = _step_reals([s.UKnot(i) for i in range(1, nu + 1)])
-            vk = _step_reals([s.VKnot(i) for i in range(1, nv + 1)])
+            nu, nv = s.NbUKnots() + 1, s.NbVKnots() + 1
+            um, uk = self.knots(tuple([s.UMultiplicity(i) for i in range(1, nu)]),
+                                tuple([s.UKnot(i) for i in range(1, nu)]))
+            vm, vk = self.knots(tuple([s.VMultiplicity(i) for i in range(1, nv)]),
+                                tuple([s.VKnot(i) for i in range(1, nv)]))
             return self.geom(f"B_SPLINE_SURFACE_WITH_KNOTS('',{s.UDegree()},{s.VDegree()},({','.join(rows)}),"
-                             f".UNSPECIFIED.,.F.,.F.,.F.,({um}),({vm}),{uk},{vk},.UNSPECIFIED.)"), False
+                             f".UNSPECIFIED.,.F.,.F.,.F.,{um},{vm},{uk},{vk},.UNSPECIFIED.)"), False
         raise Unsupported(f"surface {type(s).__name__}")
 
     # -- topology --------------------------------------------------------------------
@@ -181,10 +190,8 @@ class _StepEntities:
         edge_ids = [0]
         for i in range(1, edges.Extent() + 1):
             edge = TopoDS.Edge(edges.FindKey(i).Oriented(TopAbs_FORWARD))
-            if BRep_Tool.Degenerated_s(edge):
-                raise Unsupported("degenerated edge")
             curve = BRep_Tool.Curve_s(edge, 0.0, 0.0)
-            if curve is None:
+            if curve is None:   # a degenerated edge has none
                 raise Unsupported("edge without a 3D curve")
             first, last = TopExp.FirstVertex_s(edge), TopExp.LastVertex_s(edge)
             edge_ids.append(self.add(f"EDGE_CURVE('',#{vertex_ids[vertices.FindIndex(first)]},"
