@@ -366,3 +366,33 @@ def test_planes_and_cylinders_face_outward(cases):
             assert np.dot(step_normal, normal) > 1 - 1e-9, (part.name, kind)
             checked[kind] += 1
     assert checked["PLANE"] >= 4 and checked["CYLINDRICAL_SURFACE"] >= 40
+
+
+@pytest.mark.parametrize("case", ["singles", "helical_rack", "compound"])
+def test_every_edge_loop_is_chained_and_every_edge_used_once_each_way(cases, case):
+    """ISO 10303-42's EDGE_LOOP: each oriented edge ends where the next begins, the last
+    where the first begins. And a closed shell: every EDGE_CURVE bounds its two faces
+    once each way round, counting a FACE_BOUND's .F. as reversing its loop (OCCT's reader
+    re-orients what is not, so only the text can tell). Read off the file's text."""
+    entities = _entities(step_text(cases[case], case))
+
+    def ends(ref: int) -> tuple[int, int]:
+        _, args = entities[ref]
+        edge, sense = re.search(r"\*,\*,#(\d+),\.([TF])\.$", args).groups()
+        start, end = (int(v) for v in re.findall(r"#(\d+)", entities[int(edge)][1])[:2])
+        return (start, end) if sense == "T" else (end, start)
+
+    bounds = [re.search(r"#(\d+),\.([TF])\.$", args).groups()
+              for name, args in entities.values() if name == "FACE_BOUND"]
+    uses: dict[tuple[int, bool], int] = {}
+    for loop, bound_sense in bounds:
+        members = [int(r) for r in re.findall(r"#(\d+)", entities[int(loop)][1])]
+        chain = [ends(m) for m in members]
+        assert all(a[1] == b[0] for a, b in zip(chain, chain[1:] + chain[:1])), chain
+        for m in members:
+            edge, sense = re.search(r"#(\d+),\.([TF])\.$", entities[m][1]).groups()
+            key = (int(edge), (sense == "T") == (bound_sense == "T"))
+            uses[key] = uses.get(key, 0) + 1
+    edges = [k for k, (name, _) in entities.items() if name == "EDGE_CURVE"]
+    assert bounds and len(edges) == sum(_count(p.shape, TopAbs_EDGE) for p in cases[case])
+    assert all(uses.get((e, True)) == 1 and uses.get((e, False)) == 1 for e in edges)

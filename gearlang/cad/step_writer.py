@@ -187,21 +187,28 @@ class _StepEntities:
         TopExp.MapShapes_s(solid, TopAbs_EDGE, edges)
         vertex_ids = [0] + [self.add(f"VERTEX_POINT('',#{self.point(BRep_Tool.Pnt_s(TopoDS.Vertex(vertices.FindKey(i))).Coord())})")
                             for i in range(1, vertices.Extent() + 1)]
-        edge_ids = [0]
+        edge_ids, edge_ends = [0], [(0, 0)]
         for i in range(1, edges.Extent() + 1):
             edge = TopoDS.Edge(edges.FindKey(i).Oriented(TopAbs_FORWARD))
             curve = BRep_Tool.Curve_s(edge, 0.0, 0.0)
             if curve is None:   # a degenerated edge has none
                 raise Unsupported("edge without a 3D curve")
-            first, last = TopExp.FirstVertex_s(edge), TopExp.LastVertex_s(edge)
-            edge_ids.append(self.add(f"EDGE_CURVE('',#{vertex_ids[vertices.FindIndex(first)]},"
-                                     f"#{vertex_ids[vertices.FindIndex(last)]},#{self.curve(curve)},.T.)"))
+            ends = (vertex_ids[vertices.FindIndex(TopExp.FirstVertex_s(edge))],
+                    vertex_ids[vertices.FindIndex(TopExp.LastVertex_s(edge))])
+            edge_ends.append(ends)
+            edge_ids.append(self.add(f"EDGE_CURVE('',#{ends[0]},#{ends[1]},#{self.curve(curve)},.T.)"))
         faces = []
         explorer = TopExp_Explorer(shell, TopAbs_FACE)
         while explorer.More():
             face = TopoDS.Face(explorer.Current())
             explorer.Next()
+            if face.Orientation() not in (TopAbs_FORWARD, TopAbs_REVERSED):
+                raise Unsupported("internal or external face")
+            # the loops of the face as built, which run about OCCT's surface normal; a
+            # reversed face's normal is the opposite, so its bounds are used reversed
+            # (FACE_BOUND .F., ISO 10303-42), as OCCT's writer does
             forward = TopoDS.Face(face.Oriented(TopAbs_FORWARD))
+            bound = ".T." if face.Orientation() == TopAbs_FORWARD else ".F."
             bounds = []
             wires = TopoDS_Iterator(forward)
             while wires.More():
@@ -209,24 +216,50 @@ class _StepEntities:
                 wires.Next()
                 if wire.ShapeType() != TopAbs_WIRE:
                     raise Unsupported("face with a non-wire subshape")
-                oriented = []
+                uses = []   # (start vertex, end vertex, edge index, forward)
                 it = TopoDS_Iterator(wire)
                 while it.More():
                     e = it.Value()
                     it.Next()
-                    orientation = e.Orientation()
-                    if orientation not in (TopAbs_FORWARD, TopAbs_REVERSED):
+                    orientation, k = e.Orientation(), edges.FindIndex(e)
+                    if orientation == TopAbs_FORWARD:
+                        uses.append((*edge_ends[k], k, True))
+                    elif orientation == TopAbs_REVERSED:
+                        uses.append((*edge_ends[k][::-1], k, False))
+                    else:
                         raise Unsupported("internal or external edge")
-                    oriented.append(self.add(f"ORIENTED_EDGE('',*,*,#{edge_ids[edges.FindIndex(e)]},"
-                                             f"{'.T.' if orientation == TopAbs_FORWARD else '.F.'})"))
+                oriented = [self.add(f"ORIENTED_EDGE('',*,*,#{edge_ids[k]},{'.T.' if forward else '.F.'})")
+                            for _, _, k, forward in _chained(uses)]
                 loop = self.add("EDGE_LOOP('',(" + ",".join(f"#{k}" for k in oriented) + "))")
-                bounds.append(self.add(f"FACE_BOUND('',#{loop},.T.)"))
+                bounds.append(self.add(f"FACE_BOUND('',#{loop},{bound})"))
             surface, flipped = self.surface(BRep_Tool.Surface_s(forward))
             sense = ".T." if (face.Orientation() == TopAbs_FORWARD) != flipped else ".F."
             faces.append(self.add("ADVANCED_FACE('',(" + ",".join(f"#{b}" for b in bounds)
                                   + f"),#{surface},{sense})"))
         closed = self.add("CLOSED_SHELL('',(" + ",".join(f"#{f}" for f in faces) + "))")
         return self.add(f"MANIFOLD_SOLID_BREP('',#{closed})")
+
+
+def _chained(uses: list[tuple]) -> list[tuple]:
+    """The edge uses of a wire in loop order (ISO 10303-42 EDGE_LOOP: each ends where the
+    next starts, the last where the first starts). OCCT keeps a wire's edges in any
+    order (a prism's side face: bottom, top, then the two sides); BRepTools_WireExplorer
+    would order them at an OCP call per edge, this at a dict lookup."""
+    n = len(uses)
+    if all(uses[i][1] == uses[(i + 1) % n][0] for i in range(n)):
+        return uses
+    starting: dict[int, list[tuple]] = {}
+    for use in uses[1:]:
+        starting.setdefault(use[0], []).append(use)
+    loop = [uses[0]]
+    while len(loop) < n:
+        following = starting.get(loop[-1][1])
+        if not following:
+            raise Unsupported("a wire that is not one closed loop")
+        loop.append(following.pop())
+    if loop[-1][1] != loop[0][0]:
+        raise Unsupported("a wire that is not one closed loop")
+    return loop
 
 
 def _part_solids(shape: TopoDS_Shape) -> list[TopoDS_Shape]:
