@@ -50,7 +50,7 @@ def _step_reals(values) -> str:
     return "(" + s + ")"
 
 
-_STEP_XYZ = ",".join([_STEP_REAL] * 3)
+_STEP_POINT = "CARTESIAN_POINT('',(" + ",".join([_STEP_REAL] * 3) + "))"
 
 
 def _step_refs(ids: list[int]) -> str:
@@ -89,7 +89,7 @@ class _StepEntities:
         for xyz in poles:
             n = points.get(xyz)
             if n is None:
-                lines.append("CARTESIAN_POINT('',(" + _STEP_XYZ % xyz + "))")
+                lines.append(_STEP_POINT % xyz)
                 n = points[xyz] = len(lines)
             ids.append(n)
         return ids
@@ -162,9 +162,9 @@ class _StepEntities:
         if isinstance(s, Geom_BSplineSurface):
             if s.IsURational() or s.IsVRational() or s.IsUPeriodic() or s.IsVPeriodic():
                 raise Unsupported("rational or periodic B-spline surface")
-            poles, nv = s.Poles(), s.NbVPoles() + 1
-            rows = ["(" + _step_refs(self.pole_ids([poles.Value(i, j).Coord() for j in range(1, nv)])) + ")"
-                    for i in range(1, s.NbUPoles() + 1)]
+            poles, nu, nv = s.Poles(), s.NbUPoles(), s.NbVPoles()
+            ids = self.pole_ids([poles.Value(i, j).Coord() for i in range(1, nu + 1) for j in range(1, nv + 1)])
+            rows = ["(" + _step_refs(ids[k:k + nv]) + ")" for k in range(0, nu * nv, nv)]
             nu, nv = s.NbUKnots() + 1, s.NbVKnots() + 1
             um, uk = self.knots(tuple([s.UMultiplicity(i) for i in range(1, nu)]),
                                 tuple([s.UKnot(i) for i in range(1, nu)]))
