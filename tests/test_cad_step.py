@@ -275,6 +275,24 @@ def test_reals_follow_the_exchange_syntax(cases):
     assert "CARTESIAN_POINT('',(0.00000000000,0.00000000000,0.00000000000))" in text
 
 
+def test_an_elliptic_plug_reads_back(tmp_path):
+    """The harmonic drive's wave-generator plug is an extruded ellipse (ELLIPSE, a = 9,
+    b = 7 mm, 4 mm high): back valid, of volume pi a b h (computed here) to 1e-9."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakePrism
+    from OCP.gp import gp_Ax2, gp_Dir, gp_Elips, gp_Pnt, gp_Vec
+    ellipse = gp_Elips(gp_Ax2(gp_Pnt(3.0, -2.0, 1.0), gp_Dir(0, 0, 1), gp_Dir(1, 1, 0)), 9.0, 7.0)
+    face = BRepBuilderAPI_MakeFace(BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(ellipse).Edge()).Wire()).Face()
+    plug = BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, 4.0)).Shape()
+    part = Part("plug", "plug", next(iter(BodyKind)), plug, (0.3, 0.3, 0.3))
+    path = tmp_path / "plug.step"
+    assert write_step([part], "plug", path) == "gearlang"
+    assert "ELLIPSE(" in path.read_text()
+    (component,) = _read_xcaf(path)
+    _same_solids(component["shape"], part)
+    assert _measure(_solids(component["shape"])[0])[0] == pytest.approx(math.pi * 9 * 7 * 4, rel=1e-9)
+
+
 def test_unsupported_geometry_falls_back_to_occt(tmp_path):
     """A sphere (a surface the writer does not write) next to a gear: our writer refuses
     before writing a byte; write_step hands both to OCCT's writer (with pcurves), whose

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from OCP.BRep import BRep_Tool
 from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher as ShapeMap
-from OCP.Geom import (Geom_BSplineCurve, Geom_BSplineSurface, Geom_Circle, Geom_CylindricalSurface,
+from OCP.Geom import (Geom_BSplineCurve, Geom_BSplineSurface, Geom_Circle, Geom_CylindricalSurface, Geom_Ellipse,
                       Geom_Line, Geom_Plane, Geom_SurfaceOfLinearExtrusion)
 from OCP.TopAbs import (TopAbs_COMPOUND, TopAbs_EDGE, TopAbs_FACE, TopAbs_FORWARD, TopAbs_REVERSED,
                         TopAbs_SHELL, TopAbs_SOLID, TopAbs_VERTEX, TopAbs_WIRE)
@@ -146,6 +146,10 @@ class _StepEntities:
             ax = c.Position()
             a = self.axis(ax.Location().Coord(), ax.Direction().Coord(), ax.XDirection().Coord())
             return self.geom(f"CIRCLE('',#{a},{_step_real(c.Radius())})")
+        if isinstance(c, Geom_Ellipse):   # P(u) = O + a cos u X + b sin u Y, as STEP's
+            ax = c.Position()
+            a = self.axis(ax.Location().Coord(), ax.Direction().Coord(), ax.XDirection().Coord())
+            return self.geom(f"ELLIPSE('',#{a},{_step_real(c.MajorRadius())},{_step_real(c.MinorRadius())})")
         raise Unsupported(f"curve {type(c).__name__}")
 
     def surface(self, s) -> tuple[int, bool]:
