@@ -20,6 +20,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def _trains() -> list[tuple[Path, str]]:
+    """(file, train) for every train of every example (`gearlang cad` builds one a run)."""
+    from gearlang.frontend import compile_file
+    out = []
+    for path in sorted((ROOT / "examples").rglob("*.gear")):
+        model = compile_file(path).model
+        out += [(path, train.name) for train in model.trains]
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser()
     parser.parse_args()
@@ -27,12 +37,13 @@ def main() -> int:
     worst_overlap = 0.0
     worst_gap = 0.0
     meshes = solids = 0
-    for path in sorted((ROOT / "examples").rglob("*.gear")):
+    for path, train in _trains():
         started = time.perf_counter()
         run = subprocess.run([sys.executable, "-m", "gearlang", "cad", str(path), "--check",
-                              "--format", "json"], capture_output=True, text=True, cwd=ROOT)
+                              "--train", train, "--format", "json"], capture_output=True,
+                             text=True, cwd=ROOT)
         took = time.perf_counter() - started
-        name = path.relative_to(ROOT)
+        name = f"{path.relative_to(ROOT)} {train}"
         summary = json.loads(run.stdout)
         if "check" not in summary:   # refused before any geometry: the diagnostics say why
             codes = sorted({d["code"] for d in summary["diagnostics"] if d["severity"] == "error"})
