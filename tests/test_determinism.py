@@ -53,11 +53,14 @@ def _step(seed: str, out: Path) -> tuple[str, list[str], int]:
     assert done.returncode == 0, done.stderr[-2000:]
     lines = [line for line in out.read_text(encoding="utf-8", errors="replace").splitlines()
              if not line.startswith("FILE_NAME")]  # the header's FILE_NAME carries the time
-    # OCCT writes the colour styles last, in the order of a map keyed by shape addresses:
-    # that tail is compared as the set of colours; everything before it byte for byte
-    tail = next((i for i, line in enumerate(lines)
-                 if "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION" in line), len(lines))
-    colours = sorted(line.split("=", 1)[1] for line in lines[tail:] if "COLOUR_RGB" in line)
+    # gearlang's own writer (step_writer.py) is deterministic to the byte. OCCT's, the
+    # fallback, writes the colour styles last, in the order of a map keyed by shape
+    # addresses: there that tail is compared as the set of colours, the rest byte for byte
+    tail = len(lines)
+    if "Open CASCADE" in "\n".join(lines[:12]):
+        tail = next((i for i, line in enumerate(lines)
+                     if "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION" in line), len(lines))
+    colours = sorted(line.split("=", 1)[1] for line in lines if "COLOUR_RGB" in line)
     return "\n".join(lines[:tail]), colours, len(lines)
 
 
