@@ -247,7 +247,7 @@ def _print_summary(summary: dict, layout) -> None:
                   f"{m['min_distance_mm'] * 1000:.4f} um (expected "
                   f"{m['expected_distance_mm'] * 1000:.4f} um) {'ok' if m['ok'] else 'FAIL'}")
         for p in check["assembly"]:
-            print(f"  planet {p['planet']}: phase error {p['phase_error_pitches']:.2e} pitches")
+            print(f"  phase {p['planet']}: tooth-in-space error {p['phase_error_pitches']:.2e} pitches")
         print("check: " + ("all passed" if check["ok"] else "FAILED"))
     if "output" in summary:
         print(f"wrote {summary['output']} ({summary['format']})")

@@ -475,8 +475,9 @@ def _mate_phase(layout: Layout, pa: Placement, a: str, phi_a: float, pb: Placeme
 
 
 def assembly_condition(layout: Layout) -> list[tuple[str, float]]:
-    """For every internal mesh with planet copies: the phase error (in pitches) of each
-    copy against the ring, 0 when Eq. 1.28 holds; then every bevel pinion on a carrier
+    """For every internal mesh: the phase error (in pitches) of each pinion instance (the
+    planet copies, a flexspline) against the ring on their line of centres, 0 when Eq. 1.28
+    holds; then every bevel pinion on a carrier
     against both side gears (gearlang.cad.bevel_layout.phase_errors)."""
     out = []
     for pair in layout.pairs:
