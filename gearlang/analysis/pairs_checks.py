@@ -211,7 +211,10 @@ def _internal(pair: PairGeometry, pinion: Gear, ring: Gear) -> Iterable[Diagnost
     """Internal-gear limits (KHK Technical Reference §4, ISO 21771): involute interference
     z1/z2 >= 1 - tan a_a2 / tan a_w, trochoid interference, and trimming on radial assembly."""
     if pair.mesh.carrier is not None:
-        pair.notes.append("flexspline mesh (wave generator): rigid internal-gear limits not applied")
+        pair.notes.append("flexspline mesh (wave generator): the figures above are the rigid "
+                          "pair's; the flexspline meshes deformed on the wave generator, so the "
+                          "rigid internal-gear limits are not applied (`gearlang cad --check` "
+                          "checks the deformed mesh)")
         return
     t1, t2 = pair.tooth[pinion.name], pair.tooth[ring.name]
     alpha_w = pair.data["alpha_op"]
