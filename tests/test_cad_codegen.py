@@ -41,6 +41,10 @@ PLACE_MM = 1e-6
 # what both `gearlang cad` and `gearlang codegen` refuse), with the reason;
 # test_codegen_refuses_what_cad_refuses checks that they are refused, for that reason only
 REFUSED: dict[str, str] = {}   # noncircular.gear is built since the noncircular branch
+# stdlib components whose `// example:` train the CAD commands refuse, and why: the
+# Ravigneaux set's two suns would share one face plane (the layout puts meshing gears on one
+# plane; its long planet would have to span two), so clearance.py refuses it
+REFUSED_COMPONENTS = {"stdlib/planetary/ravigneaux.gear": "cad-body-interference"}
 EXAMPLES = [str(p.relative_to(ROOT)) for p in sorted((ROOT / "examples").rglob("*.gear"))]
 STDLIB = sorted((ROOT / "stdlib").rglob("*.gear"))
 
@@ -96,6 +100,8 @@ def _cases() -> list:
             tag, skip = "no-train-or-component", "declares no train or component: nothing to build"
         elif users:
             tag, skip = f"built-by-{'+'.join(users)}", f"an example builds it already: {', '.join(users)}"
+        elif name in REFUSED_COMPONENTS:
+            tag, skip = f"refused-{REFUSED_COMPONENTS[name]}", "the CAD commands refuse its example"
         else:
             cases.append(pytest.param(name, _component_example(path), id=f"{name}[its example]"))
             continue
@@ -343,3 +349,10 @@ def _geometry(step: Path) -> tuple[list[str], list[str]]:
     tail = next(i for i, line in enumerate(lines) if "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION" in line)
     return lines[:tail], sorted(line.split("=", 1)[1] for line in lines[tail:] if "COLOUR_RGB" in line)
 
+
+@pytest.mark.parametrize("path", sorted(REFUSED_COMPONENTS))
+def test_refused_component_examples_are_refused(path: str) -> None:
+    model = _compile(_component_example(ROOT / path))
+    for train in model.trains:
+        found = set(_errors(cad_diagnostics(train))) or set(_errors(layout_diagnostics(prepare(model, train))))
+        assert REFUSED_COMPONENTS[path] in found

@@ -31,14 +31,15 @@ def _layout(component: str, example: str):
 # module 2 mm, standard centre distances m (z1 + z2)/2, ring m (z_r - z_p)/2
 CASES = [
     ("double_planet", "set drive = double_planet(sun = 30, ring = 84, inner = 18, outer = 21, pairs = 3)",
-     "drive", {"inner": 48.0, "outer": 63.0}, ("inner", "outer", 39.0)),
+     "drive", {"inner": 48.0, "outer": 63.0}, ("inner", "outer", 39.0), set()),
     ("ravigneaux", "set gs = ravigneaux(small_sun = 24, large_sun = 30, short = 18, long = 21, planets = 3)",
-     "gs", {"short": 42.0, "long": 51.0}, ("short", "long", 39.0)),
+     "gs", {"short": 42.0, "long": 51.0}, ("short", "long", 39.0),
+     {"cad-body-interference"}),   # its two suns would share one face plane
 ]
 
 
-@pytest.mark.parametrize("component, example, prefix, radii, mate", CASES, ids=[c[0] for c in CASES])
-def test_planet_sets_on_their_carrier(component, example, prefix, radii, mate) -> None:
+@pytest.mark.parametrize("component, example, prefix, radii, mate, refused", CASES, ids=[c[0] for c in CASES])
+def test_planet_sets_on_their_carrier(component, example, prefix, radii, mate, refused) -> None:
     layout = _layout(component, example)
     planets = {name: [p for p in layout.bodies.values() if p.body == f"{prefix}.{name}"] for name in radii}
     for name, radius in radii.items():
@@ -58,8 +59,53 @@ def test_planet_sets_on_their_carrier(component, example, prefix, radii, mate) -
     for k in range(3):
         (xp, yp, _), (xq, yq, _) = posed[planets[first][k].name], posed[planets[second][k].name]
         assert math.hypot(xp - xq, yp - yq) == pytest.approx(distance, abs=1e-9)
-    errors = [d for d in layout_diagnostics(layout) if d.severity.value == "error"]
-    assert not errors, [(d.code, d.message) for d in errors]
+    errors = {d.code for d in layout_diagnostics(layout) if d.severity.value == "error"}
+    assert errors == refused
     carrier = next(p for p in layout.bodies.values() if p.kind.value == "carrier")
     size = carrier_size(layout, carrier)
     assert sorted(size.orbit) == sorted([radii[n] for n in radii for _ in range(3)])
+
+
+def _tips_clash(layout, a: str, b: str) -> bool:
+    """Independent of clearance.py: do any instances of gears a and b overlap axially and
+    radially (tip discs; a in ring b: past its tip circle)?"""
+    for p in layout.bodies.values():
+        for q in layout.bodies.values():
+            if a in p.gears and b in q.gears:
+                sa, sb = layout.specs[a], layout.specs[b]
+                za, zb = p.z[a], q.z[b]
+                if min(za + sa.face_width, zb + sb.face_width) - max(za, zb) <= 0:
+                    continue
+                d = math.hypot(p.x - q.x, p.y - q.y)
+                reach = d + sa.tip_radius - sb.tip_radius if sb.internal else sa.tip_radius + sb.tip_radius - d
+                if reach > 0:
+                    return True
+    return False
+
+
+def test_simpson_sets_and_fergusson_rings_get_planes_of_their_own() -> None:
+    """Simpson's front and rear planets (one long sun) and Fergusson's two rings (one long
+    planet) would run through each other on one face plane."""
+    from gearlang.frontend import compile_file
+    model = compile_file(ROOT / "examples" / "simpson_3speed.gear").model
+    simpson = prepare(model, model.trains[0])
+    assert not _tips_clash(simpson, "gs.front_planet", "gs.rear_planet")
+    assert not _tips_clash(simpson, "gs.front_planet", "gs.rear_ring")
+    sun = simpson.specs["gs.sun"].face_width
+    planet = simpson.specs["gs.front_planet"].face_width
+    assert sun == pytest.approx(2 * planet + 0.2 * planet)   # two planes and the gap
+    model = compile_file(ROOT / "examples" / "seed" / "fergusson.gear").model
+    fergusson = prepare(model, model.trains[0])
+    rings = [g for g, gear in model.trains[0].gears.items() if fergusson.specs[g].internal]
+    assert len(rings) == 2
+    heights = {next(p for p in fergusson.bodies.values() if g in p.gears).z[g] for g in rings}
+    assert len(heights) == 2
+    for train_layout in (simpson, fergusson):
+        assert not {d.code for d in layout_diagnostics(train_layout) if d.severity.value == "error"}
+
+
+def test_an_outer_planet_reaching_the_sun_is_refused() -> None:
+    layout = _layout("double_planet", "set drive = double_planet(sun = 40, ring = 84, inner = 12, "
+                                      "outer = 22, pairs = 4)")
+    assert _tips_clash(layout, "drive.outer", "drive.sun")
+    assert "cad-body-interference" in {d.code for d in layout_diagnostics(layout)}

@@ -198,17 +198,30 @@ def carrier_size(layout: Layout, p: Placement) -> CarrierSize | None:
     gap = 0.1 * spec.face_width
     pin = 0.35 * min(layout.specs[q.gears[0]].root_radius for q in planets)
     orbits = tuple(q.orbit_radius for q in planets)
-    return CarrierSize(Cylinder(max(orbits) + 1.2 * pin, z_face - gap - thickness, thickness),
+    angles = tuple(q.orbit_angle for q in planets)
+    radius = max(orbits) + 1.2 * pin
+    lowest = min((z for q in layout.bodies.values() for z in q.z.values()), default=z_face)
+    if z_face > lowest + 1e-9:   # gears on a plane below (Simpson's front set): plate above
+        top = z_face + spec.face_width
+        return CarrierSize(Cylinder(radius, top + gap, thickness),
+                           Cylinder(pin, top, gap + thickness / 2), orbits, angles)
+    return CarrierSize(Cylinder(radius, z_face - gap - thickness, thickness),
                        Cylinder(pin, z_face - gap - thickness / 2, gap + thickness / 2),
-                       orbits, tuple(q.orbit_angle for q in planets))
+                       orbits, angles)
 
 
-def shaft_size(layout: Layout) -> Cylinder:
-    """A shaft: 3 modules of the finest gear in radius, under the gear faces."""
+def shaft_size(layout: Layout, p: Placement | None = None) -> Cylinder:
+    """A shaft: 3 modules of the finest gear in radius, under the gear faces; shafts on one
+    axis (a gearbox's input and output) stacked one below the other."""
     specs = list(layout.specs.values())
     module = min(s.module for s in specs) if specs else 1.0
     length = max((s.face_width for s in specs), default=10.0) * 2
-    return Cylinder(3 * module, -length * 1.1, length)
+    shafts = [q for q in layout.bodies.values() if q.kind is BodyKind.SHAFT]
+    below = 0 if p is None else sum(1 for q in shafts[:shafts.index(p)] if math.hypot(q.x - p.x, q.y - p.y) < 1e-9)
+    plates = [size.plate for q in layout.bodies.values() if q.kind is BodyKind.CARRIER
+              for size in [carrier_size(layout, q)] if size is not None]
+    top = min([-0.1 * length] + [plate[1] - 0.05 * length for plate in plates])   # under the plates
+    return Cylinder(3 * module, top - length - length * 1.1 * below, length)
 
 
 def fused(shapes: list[TopoDS_Shape]) -> TopoDS_Shape:
@@ -250,4 +263,4 @@ def _carrier(layout: Layout, p: Placement, x: float, y: float, turn: float) -> T
 
 def _shaft(layout: Layout, p: Placement, x: float, y: float) -> TopoDS_Shape:
     """A shaft: a cylinder on its axis under the gear faces."""
-    return placed(cylinder(*shaft_size(layout)), x, y, 0.0, 0.0)
+    return placed(cylinder(*shaft_size(layout, p)), x, y, 0.0, 0.0)

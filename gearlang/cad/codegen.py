@@ -277,7 +277,7 @@ def _body_fields(layout: Layout, p: Placement, colour: tuple[float, float, float
         fields += [f"plate={_floats(size.plate)}", f"pin={_floats(size.pin)}",
                    f"pin_orbit={_floats(size.orbit)}", f"pin_angles={_floats(size.pin_angles)}"]
     elif p.kind is BodyKind.SHAFT:
-        fields.append(f"shaft={_floats(shaft_size(layout))}")
+        fields.append(f"shaft={_floats(shaft_size(layout, p))}")
     else:
         return None
     return fields

@@ -390,15 +390,45 @@ def _faces(layout: Layout) -> None:
                         offset += layout.specs[gears[k]].face_width * 1.2
                     z[other] = z[g] + (offset if j > i else -offset)
                     stack.append(other)
+            planes: dict[object, float] = {}   # mates that would collide -> their face height
+            counts: dict[bool, int] = {}
             for mesh in train.meshes:
                 if g in (mesh.a, mesh.b):
                     other = mesh.b if mesh.a == g else mesh.a
+                    key = _plane_key(layout, g, other, counts)
+                    if key is not None and key not in planes:
+                        planes[key] = z[g] + 1.2 * layout.specs[g].face_width * len(planes)
                     if other not in z:
-                        z[other] = z[g]
+                        z[other] = planes.get(key, z[g])
                         stack.append(other)
+            if len(planes) > 1:   # one long gear spanning the planes of its mates
+                spec = layout.specs[g]
+                layout.specs[g] = spec.with_(face_width=spec.face_width * (1.2 * len(planes) - 0.2))
     for p in layout.bodies.values():
         for g in p.gears:
             p.z[g] = z.get(g, 0.0)
+
+
+def _plane_key(layout: Layout, g: str, other: str, counts: dict[bool, int]) -> object:
+    """Which face plane `other` takes along `g`: mates that would run through each other
+    get planes of their own (Simpson's two planet sets on one sun, Fergusson's two rings on
+    one planet), the rest share g's. None: g's own plane."""
+    mine, theirs = _planet_carrier(layout, g), _planet_carrier(layout, other)
+    if theirs is not None and theirs != mine:
+        return ("carrier", theirs) if mine is None else None
+    if mine is not None and theirs is None:   # a central gear, coaxial with the carrier
+        internal = layout.specs[other].internal
+        counts[internal] = counts.get(internal, 0) + 1
+        return ("base",) if counts[internal] == 1 else ("central", internal, counts[internal])
+    return None
+
+
+def _planet_carrier(layout: Layout, gear: str) -> str | None:
+    """The carrier body a gear's body turns on, if it is a planet (Simpson's two sets
+    share one sun: each set gets its own face plane along the sun)."""
+    base, _ = _base_of(layout.train, layout.train.gears[gear].body)
+    body = layout.train.bodies.get(base) if base is not None else None
+    return base if body is not None and body.kind is BodyKind.CARRIER else None
 
 
 def _u(gamma: float, phi: float, teeth: int) -> float:

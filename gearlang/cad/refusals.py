@@ -77,7 +77,9 @@ def layout_diagnostics(layout: Layout) -> list[Diagnostic]:
             help="`gearlang analyze` shows the pair's backlash and interference checks; change "
                  "the profile shifts, the centre distance or the tooth counts"))
     from gearlang.cad.bevel_layout import bevel_diagnostics
+    from gearlang.cad.clearance import clearance_diagnostics
     out.extend(bevel_diagnostics(layout))
+    out.extend(clearance_diagnostics(layout))
     out.extend(budget_diagnostics(layout))
     return out
 
