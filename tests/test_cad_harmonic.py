@@ -187,3 +187,27 @@ def test_the_built_flexspline_keeps_its_area(example):
     a, b = wave.axes
     plug = check_solid(parts["wg"].shape)
     assert plug.valid and plug.volume == pytest.approx(math.pi * (a * b - (0.3 * b) ** 2) * spec.face_width, rel=1e-9)
+
+
+def _drive(teeth: str, module: str = "0.4mm") -> str:
+    return ("tooth_system strain_wave { pressure_angle 25deg  addendum 0.8  dedendum 1.05  root_fillet 0.38 }\n"
+            f"train h {{\n    module {module}\n    tooth_system strain_wave\n    ground frame\n    carrier wg\n"
+            f"    {teeth}\n    revolute wg, flex, spline -> frame\n"
+            "    mesh flex -- spline (wave_generator = wg, backlash = 0.005mm)\n"
+            "    analyze { input wg  output flex  held spline }\n}\n")
+
+
+@pytest.mark.parametrize("teeth, module, why", [
+    ("gear flex (teeth = 200, helix = 15deg, hand = right)\n    ring spline (teeth = 202, helix = 15deg, hand = right)",
+     "0.4mm", "helical"),
+    ("gear flex (teeth = 10)\n    ring spline (teeth = 12)", "1mm", "wave amplitude"),
+], ids=["helical", "w0-past-the-bore"])
+def test_drives_the_deformed_flexspline_cannot_be_are_refused(teeth, module, why) -> None:
+    """A helical drive got a straight flexspline, and w0 = 1 mm on a 1.45 mm bore has no
+    ellipse of the bore's perimeter (it ended in an internal error): both refused."""
+    from gearlang.cad.command import prepare
+    from gearlang.cad.refusals import layout_diagnostics
+    from gearlang.frontend import compile_text
+    model = compile_text(_drive(teeth, module), "h.gear").model
+    found = [d for d in layout_diagnostics(prepare(model, model.trains[0])) if d.code == "cad-unsupported-mesh"]
+    assert found and why in found[0].message

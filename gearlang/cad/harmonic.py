@@ -183,6 +183,14 @@ def wave_diagnostics(layout, shapes: dict, flexible: set) -> list:
                                "generator body to deform the flexspline: it is built round and not checked",
                                span, help="declare the wave generator as a carrier on the common axis"))
             continue
+        refused = _unbuildable(layout, strain)
+        if refused:
+            from gearlang.diagnostics import error
+            out.append(error("cad-unsupported-mesh", f"the CAD commands cannot build the "
+                             f"strain-wave mesh `{a} -- {b}`: {refused}", span,
+                             help="build the drive with spur teeth, the flexspline on a body of "
+                                  "its own, and a wave amplitude of a few percent of its bore"))
+            continue
         if strain.flex not in shapes or strain.spline not in shapes:
             continue   # cad-bad-profile has said why
         found = wave_overlap(layout, strain, shapes)
@@ -198,7 +206,38 @@ def wave_diagnostics(layout, shapes: dict, flexible: set) -> list:
                    f"{math.degrees(found.at):.3g} deg from it, at input angle "
                    f"{math.degrees(found.angle):.4g} deg; checked at {POSES} wave-generator angles "
                    f"on the deformed outlines",),
-            help="full-height teeth run tip against tip in the transition zone: use a reduced-height "
-                 "tooth system (25deg, addendum 0.8, dedendum 1.05 clears it) and a few um of "
-                 "backlash, as examples/seed/harmonic.gear does"))
+            help=_interference_help(layout, strain)))
     return out
+
+
+AMPLITUDE_LIMIT = 0.25   # w0 / bore: real drives sit near 0.01; past ~0.57 no ellipse exists
+
+
+def _unbuildable(layout, strain: StrainWave) -> str | None:
+    """Why the deformed flexspline cannot be built, or None: it is extruded straight, on a
+    body of its own, and its elliptical plug must keep the bore's perimeter."""
+    sf, sc = layout.specs[strain.flex], layout.specs[strain.spline]
+    if sf.helix or sc.helix or sf.herringbone or sc.herringbone:
+        return "its teeth are helical, and the deformed flexspline is built with spur teeth"
+    body = next(p for p in layout.bodies.values() if strain.flex in p.gears)
+    if len(body.gears) > 1:
+        return f"the flexspline `{strain.flex}` shares its body with other gears"
+    wave = strain.wave
+    if wave.bore <= 0 or wave.amplitude > AMPLITUDE_LIMIT * wave.bore:
+        return (f"the wave amplitude w0 = {wave.amplitude:.4g} mm is more than "
+                f"{AMPLITUDE_LIMIT:.0%} of the flexspline's bore ({wave.bore:.4g} mm)")
+    return None
+
+
+def _interference_help(layout, strain: StrainWave) -> str:
+    """What to change: full-height teeth first; else the tooth difference, then the teeth."""
+    sf, sc = layout.specs[strain.flex], layout.specs[strain.spline]
+    if sf.addendum >= 1.0:
+        return ("full-height teeth run tip against tip in the transition zone: use a reduced-height "
+                "tooth system (25deg, addendum 0.8, dedendum 1.05 clears it at 200/202) and a few "
+                "um of backlash, as examples/seed/harmonic.gear does")
+    if sc.teeth - sf.teeth != 2:
+        return (f"a two-lobe wave generator wants N_c - N_f = 2 (here {sc.teeth - sf.teeth}); "
+                "with another difference the flexspline's teeth do not land in the spaces")
+    return ("the reduced-height teeth still interfere at these tooth counts: try more teeth, "
+            "a larger pressure angle or more backlash")
