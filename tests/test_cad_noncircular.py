@@ -274,3 +274,19 @@ def test_backlash_on_a_noncircular_mesh_is_not_dropped_silently() -> None:
     assert "0.05 mm" in found[0].message
     _, plain = _train("1 + 3/10*cos(v)")
     assert "cad-noncircular-backlash" not in {d.code for d in cad_diagnostics(plain)}
+
+
+@pytest.mark.parametrize("change, code", [
+    (("gear a (noncircular)", "gear a (noncircular, teeth = 41)"), "cad-noncircular-teeth"),
+    (("gear a (noncircular)", "gear a (noncircular, face_width = 8mm)"), "cad-noncircular-face-width"),
+    (("g(v) = 1 + 3/10*cos(v)", "g(v) = -1 - 3/10*cos(v)"), "cad-noncircular"),
+], ids=["41-not-k-times-b", "face-widths-differ", "negative-g"])
+def test_what_the_pair_cannot_be_is_said(change, code) -> None:
+    """41 teeth cannot be 2 x b's (the mundo pair turns b twice); two face widths become one
+    extrusion; a negative g is refused here as the analysis refuses it (centrode-crosses-axis)."""
+    g = "2 + 1/5*cos(2*v) + 1/10*sin(2*v)" if "41" in change[1] else "1 + 3/10*cos(v)"
+    source = _source(g).replace(*change)
+    if "face_width" in change[1]:
+        source = source.replace("gear b (noncircular)", "gear b (noncircular, face_width = 12mm)")
+    model = compile_text(source, "t.gear").model
+    assert code in {d.code for d in cad_diagnostics(model.trains[0])}

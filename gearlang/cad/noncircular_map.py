@@ -76,8 +76,6 @@ def plan(train: Train, mesh: Mesh) -> tuple[NoncircularPair | None, list[Diagnos
                                                                     "cos and sin")]
     if not (np.all(np.isfinite(samples)) and np.all(np.isfinite(exact))):
         return None, [_refuse(mesh, "g(v) is not finite over a turn", help="keep g(v) finite")]
-    if samples.mean() < 0:   # already signed (Eq. 1.1): the kinematic velocity is -g
-        samples, exact, shifted = -samples, -exact, -shifted
     if np.any(samples <= 0) or np.any(exact <= 0):
         low = float(min(samples.min(), exact.min()))
         return None, [_refuse(mesh, f"g(v) reaches {low:.4g}, so a pitch radius E g/(1 + g) runs "
@@ -112,11 +110,18 @@ def plan(train: Train, mesh: Mesh) -> tuple[NoncircularPair | None, list[Diagnos
         return None, []      # mapping's cad-no-module (an error) says why
     ts = ga.tooth_system
     faces = [f for f in (_value(train, ga.face_width), _value(train, gb.face_width)) if f]
+    narrower = []
+    if len(set(faces)) > 1:
+        narrower = [warning("cad-noncircular-face-width", f"`{mesh.a}` and `{mesh.b}` are built "
+                            f"with one face width, the narrower {min(faces) * MM:g} mm, not "
+                            f"{faces[0] * MM:g} and {faces[1] * MM:g} mm", mesh.span,
+                            help="give both gears of a noncircular pair the same face width")]
     m = module * MM
     pair = NoncircularPair(base.g, e * MM, m, k, k, _value(train, ga.pressure_angle) or math.radians(20),
                            float(ts.addendum), float(ts.dedendum), float(ts.root_fillet),
                            min(faces) * MM if faces else 10.0 * m)
     built, out = _whole_teeth(train, mesh, pair)
+    out = narrower + out
     backlash = _value(train, mesh.backlash)
     if built is not None and backlash:
         out.append(warning("cad-noncircular-backlash", f"`{mesh.a} -- {mesh.b}` is built at zero "
@@ -134,7 +139,9 @@ def _whole_teeth(train: Train, mesh: Mesh, pair: NoncircularPair) -> tuple[Nonci
     ga, gb = train.gears[mesh.a], train.gears[mesh.b]
     span = ga.attribute_spans.get("module", mesh.span)
     given_a, given_b = _value(train, ga.teeth), _value(train, gb.teeth)
-    if given_a is not None and (given_b if given_b is not None else given_a / k) * k != given_a:
+    whole = (lambda n: n is None or float(n).is_integer())
+    if given_a is not None and (not whole(given_a) or not whole(given_b) or
+                                (given_b * k != given_a if given_b is not None else int(given_a) % k)):
         where = gb.attribute_spans.get("teeth", gb.span) if given_b is not None else ga.attribute_spans.get("teeth", ga.span)
         return None, [error("cad-noncircular-teeth", f"`{mesh.a}` has {given_a:g} teeth, not {k} times "
                             f"`{mesh.b}`'s whole count: its pitch curve is {k} times as long", where,
