@@ -95,13 +95,20 @@ def _occt_step(parts: list[Part], name: str, path: str | Path, pcurves: bool) ->
     colours = XCAFDoc_DocumentTool.ColorTool_s(doc.Main())
     root = shapes.NewShape()
     TDataStd_Name.Set_s(root, TCollection_ExtendedString(name))
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_Copy
+    products: list[tuple[object, str]] = []   # (shape, body): XCAF shares a product per TShape
     for part in parts:
-        component = shapes.AddComponent(root, part.shape, False)
+        shape = part.shape
+        if any(shape.IsPartner(s) and body != part.body for s, body in products):
+            shape = BRepBuilderAPI_Copy(shape).Shape()   # another body's solid: its own product
+        products.append((shape, part.body))
+        component = shapes.AddComponent(root, shape, False)
         referred = TDF_Label()
         XCAFDoc_ShapeTool.GetReferredShape_s(component, referred)
         colour = Quantity_Color(*part.color, Quantity_TOC_sRGB)   # as build123d writes them
-        for label in (component, referred):   # the instance and its product
-            TDataStd_Name.Set_s(label, TCollection_ExtendedString(part.name))
+        # the instance by its own name, the product (shared by a body's copies) by the body's
+        for label, label_name in ((component, part.name), (referred, part.body)):
+            TDataStd_Name.Set_s(label, TCollection_ExtendedString(label_name))
             colours.SetColor(label, colour, XCAFDoc_ColorType.XCAFDoc_ColorGen)
     shapes.UpdateAssemblies()
     for printer in Message.DefaultMessenger_s().Printers():
