@@ -29,6 +29,7 @@ from gearlang.cad.codegen import write_script  # noqa: E402
 from gearlang.cad.command import prepare  # noqa: E402
 from gearlang.cad.mapping import cad_diagnostics  # noqa: E402
 from gearlang.cad.refusals import layout_diagnostics  # noqa: E402
+from cad_specs import HELICAL_RACK  # noqa: E402
 from gearlang.frontend import compile_text  # noqa: E402
 
 pytestmark = pytest.mark.cad
@@ -48,20 +49,6 @@ REFUSED_COMPONENTS = {"stdlib/planetary/ravigneaux.gear": "cad-body-interference
 EXAMPLES = [str(p.relative_to(ROOT)) for p in sorted((ROOT / "examples").rglob("*.gear"))]
 STDLIB = sorted((ROOT / "stdlib").rglob("*.gear"))
 
-HELICAL_RACK = """
-train helical_rack {
-    module 2mm
-    face_width 12mm
-    helix 15deg
-    ground frame
-    gear pinion (teeth = 17, hand = right)
-    rack bar (teeth = 10)
-    revolute pinion -> frame
-    prismatic bar -> frame
-    mesh pinion -- bar
-    analyze { input pinion output bar }
-}
-"""
 # a bevel pair at 75 deg whose upright gear shares a compound body with a spur gear
 BEVEL_COMPOUND = """
 train bevel_compound {

@@ -27,25 +27,12 @@ from gearlang.cad.export import write_step  # noqa: E402
 from gearlang.cad.solids import gear_solid  # noqa: E402
 from gearlang.cad.spec import GearSpec  # noqa: E402
 from gearlang.cad.step_writer import Unsupported, step_text, write_own_step  # noqa: E402
+from cad_specs import HELICAL_RACK  # noqa: E402
 from gearlang.frontend import compile_text, load  # noqa: E402
 from gearlang.model import BodyKind  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 DEG = math.pi / 180
-HELICAL_RACK = """
-train helical_rack {
-    module 2mm
-    face_width 12mm
-    helix 15deg
-    ground frame
-    gear pinion (teeth = 17, hand = right)
-    rack bar (teeth = 10)
-    revolute pinion -> frame
-    prismatic bar -> frame
-    mesh pinion -- bar
-    analyze { input pinion output bar }
-}
-"""
 
 # a compound cluster (two gears, one body) meshing with two single gears, small for speed
 COMPOUND = """
