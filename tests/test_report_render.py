@@ -110,7 +110,7 @@ def test_latex_is_a_complete_balanced_document(derivation):
 
 
 def test_latex_escapes_user_text():
-    assert escape("50% & `a_b` {x} ω") == r"50\% \& \texttt{a\_b} \{x\} $\omega$"
+    assert escape("50% & `a_b` {x} ω") == r"50\% \& \texttt{a\_\allowbreak{}b} \{x\} $\omega$"
     d = Derivation("t `a_b` # $")
     d.add(Section("s_1 & 2").prose("~ ^ \\ <>"))
     _check_latex_balanced(render_latex(d))

@@ -30,6 +30,7 @@ from gearlang.analysis.result import AnalysisResult
 from gearlang.diagnostics import Diagnostic, GearlangError, did_you_mean, error
 from gearlang.report.assemble import merge, nothing, renderer
 from gearlang.report.derivation import Derivation, Section
+from gearlang.report.printing import report_path
 
 SUFFIXES = {".txt": "text", ".md": "md", ".tex": "latex", ".html": "html", ".htm": "html",
             ".json": "json"}
@@ -104,7 +105,7 @@ class Answer:
 
 def analyze_one(args: argparse.Namespace, name: str, fmt: str) -> Answer:
     """Analyse the file `name` (`-`: standard input) and build its report in `fmt`."""
-    shown = display_name(name)
+    shown = report_path(display_name(name))   # reports name files relative to the working folder
     answer = Answer(shown)
     train = getattr(args, "train", None)
     result = None

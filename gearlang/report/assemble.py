@@ -10,6 +10,7 @@ from gearlang.report import build_checks, build_datasheet, build_losses, build_t
 from gearlang.report.build import (CONVENTION, closure_section, graph_section, mobility_section,
                                    ratios_section, solution_section, symbol_names)
 from gearlang.report.derivation import Derivation, Section
+from gearlang.report.printing import report_path
 
 
 def report_figures(ta: TrainAnalysis) -> list[tuple[str, str]]:
@@ -57,6 +58,7 @@ def merge(derivations: list[Derivation], title: str) -> Derivation:
 
 def nothing(file: str) -> Derivation:
     """The report of a file without trains: says so instead of printing nothing."""
+    file = report_path(file)
     d = Derivation(f"gearlang analysis of {file}")
     d.add(Section("Trains", key="trains").prose(
         f"`{file}` declares no `train`; there is nothing to analyse (its declarations may "
@@ -89,5 +91,5 @@ def derivations(result: AnalysisResult, file: str, train: str | None = None) -> 
     for ta in result.trains:
         if train is not None and ta.name != train:
             continue
-        out.append(derivation_for(ta, f"Train `{ta.name}` ({file})"))
+        out.append(derivation_for(ta, f"Train `{ta.name}` ({report_path(file)})"))
     return out

@@ -12,7 +12,8 @@ import re
 
 import sympy
 
-from gearlang.analysis.result import Ratio, Relation, TrainAnalysis, speed_symbol, torque_symbol
+from gearlang.analysis.result import (Ratio, Relation, TrainAnalysis, speed_symbol, symbol_name,
+                                      torque_symbol)
 from gearlang.report.derivation import Section
 from gearlang.report.printing import as_expr, numeric
 
@@ -76,11 +77,15 @@ def base_body(body: str) -> str:
 
 
 def symbol_names(ta: TrainAnalysis) -> dict[sympy.Symbol, tuple[str, str]]:
-    """Display names for the speed and torque symbols of every body."""
+    """Display names for the speed and torque symbols of every body and the tooth count
+    of every gear: `N_gs__front_ring` reads N with subscript gs.front_ring (sympy alone
+    would make `front` a superscript)."""
     out: dict[sympy.Symbol, tuple[str, str]] = {}
     for body in ta.bodies:
         out[speed_symbol(body)] = ("omega", body)
         out[torque_symbol(body)] = ("T", body)
+    for gear in ta.train.gears:   # the constraints' generic tooth counts N_<gear> (Eq. 1.27)
+        out[sympy.Symbol(f"N_{symbol_name(gear)}")] = ("N", gear)
     return out
 
 

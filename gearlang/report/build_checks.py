@@ -15,12 +15,8 @@ import sympy
 from gearlang.analysis.result import TrainAnalysis
 from gearlang.report.build import code, eq
 from gearlang.report.derivation import Cell, Section
-from gearlang.report.printing import as_expr, numeric
-
-
-EXACT_WIDTH = 40
-"""Exact values longer than this (nested radicals of a contact ratio) are left to the JSON
-and the float column, so the tables stay readable."""
+from gearlang.report.names import Name
+from gearlang.report.printing import as_expr, numeric, report_path
 
 
 def field(item: Any, *names: str, default: Any = None) -> Any:
@@ -60,9 +56,8 @@ def rows_of(item: Any) -> list[tuple[Cell, ...]]:
         symbol, description, exact, approx, unit = cells
         if approx is None and isinstance(exact, sympy.Basic):
             approx = numeric(exact)
-        if isinstance(exact, sympy.Basic) and len(sympy.sstr(exact)) > EXACT_WIDTH:
-            exact = "(long; see JSON)"
-        rows.append((as_cell(symbol), as_cell(description), as_cell(exact),
+        rows.append((Name(symbol) if isinstance(symbol, str) and symbol else as_cell(symbol),
+                     as_cell(description), as_cell(exact),
                      float(approx) if isinstance(approx, (int, float)) and not
                      isinstance(approx, bool) else as_cell(approx), as_cell(unit) or ""))
     return rows
@@ -214,7 +209,8 @@ def notes_section(ta: TrainAnalysis) -> Section:
     for note in ta.notes:
         if note not in ta.mobility.notes:
             section.prose(note)
-    rows = [(d.severity.value, code(d.code), d.message, str(d.span) if d.span else "-")
+    rows = [(d.severity.value, code(d.code), d.message,
+             f"{report_path(d.span.file)}:{d.span.line}:{d.span.column}" if d.span else "-")
             for d in ta.diagnostics]
     if rows:
         section.table(("severity", "code", "message", "at"), rows)

@@ -13,6 +13,7 @@ import sympy
 from gearlang.analysis.geometry.inspection import DataSheet, train_datasheets
 from gearlang.analysis.result import AnalysisResult, TrainAnalysis
 from gearlang.report.derivation import Derivation, Section
+from gearlang.report.names import Name
 
 _LENGTH = {"mm": sympy.Integer(1000), "in": sympy.Rational(5000, 127)}
 _DIGITS = {"mm": 4, "in": 5}
@@ -79,7 +80,7 @@ def datasheet_section(ta: TrainAnalysis) -> Section:
                   "from the standard rule; M_d over two balls of the diameter D_M that touches the "
                   "flanks at d + 2 x m_n, inv a_M solved numerically (mpmath, 40 digits).")
     for sheet in found:
-        body = [(q, s, _cell(v, unit), unit) for q, s, v, unit in rows(sheet)]
+        body = [(q, Name(s) if s else "", _cell(v, unit), unit) for q, s, v, unit in rows(sheet)]
         section.table(("quantity", "symbol", "value", "unit"), body,
                       caption=f"`{sheet.gear}`" + (" (internal)" if sheet.internal else ""))
     return section

@@ -13,10 +13,12 @@ from typing import Callable, Iterator, Sequence, Union
 
 import sympy
 
+from gearlang.report.names import Name
 from gearlang.source import Span
 
-Cell = Union[str, sympy.Basic, int, float, None]
-"""A table cell: text (identifiers in backticks), a sympy object, a number, or empty."""
+Cell = Union[str, Name, sympy.Basic, int, float, None]
+"""A table cell: text (identifiers in backticks), a quantity's symbol (`Name`), a sympy
+object, a number, or empty."""
 
 
 @dataclass(frozen=True, slots=True)

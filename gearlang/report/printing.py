@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import html
 import html.entities
+import os
 import re
-from typing import Mapping
+from typing import Any, Iterable, Mapping
 
 import sympy
 
@@ -18,6 +19,7 @@ from gearlang.exact import as_expr  # noqa: F401 - re-exported for the renderers
 from sympy.printing.mathml import MathMLPresentationPrinter
 
 from gearlang.report.derivation import Cell
+from gearlang.report.names import Name
 
 SymbolNames = Mapping[sympy.Symbol, tuple[str, str]]
 """symbol -> (base, subscript): `w_sun` -> ("omega", "sun")."""
@@ -58,18 +60,58 @@ def text_math(expr: sympy.Basic) -> str:
     return sympy.sstr(expr)
 
 
-def latex_names(symbols: SymbolNames) -> dict[sympy.Symbol, str]:
-    """`symbol_names` for sympy.latex: omega_{\\mathrm{front.sun}}."""
-    out = {}
+def latex_names(symbols: SymbolNames, expr: sympy.Basic | None = None) -> dict[sympy.Symbol, str]:
+    """`symbol_names` for sympy.latex: omega_{\\mathrm{front.sun}}. Matched by name, so a
+    tooth count `N_gs__ring` made `positive=True` by the constraints room is found too."""
+    by_name: dict[str, str] = {}
     for symbol, (base, sub) in symbols.items():
         sub_tex = sub.replace("\\", "").replace("_", r"\_").replace("{", "").replace("}", "")
-        out[symbol] = f"{_LATEX_BASE.get(base, base)}_{{\\mathrm{{{sub_tex}}}}}"
-    return out
+        by_name[symbol.name] = f"{_LATEX_BASE.get(base, base)}_{{\\mathrm{{{sub_tex}}}}}"
+    keys = symbols if expr is None else getattr(expr, "free_symbols", set())
+    return {s: by_name[s.name] for s in keys if isinstance(s, sympy.Symbol) and s.name in by_name}
 
 
 def latex_math(expr: sympy.Basic, symbols: SymbolNames = {}) -> str:
     """LaTeX of a relation or value, with the report's symbol names."""
-    return sympy.latex(expr, symbol_names=latex_names(symbols))
+    return sympy.latex(expr, symbol_names=latex_names(symbols, expr))
+
+
+def latex_pieces(expr: sympy.Basic, symbols: SymbolNames = {}) -> list[str]:
+    """A relation or sum cut at its top-level `=` and `+`/`-` into LaTeX pieces in sympy's
+    printing order, so a long relation can be set on several lines (multline)."""
+    from sympy.printing.latex import LatexPrinter
+
+    expr = as_expr(expr)
+    names = latex_names(symbols, expr)
+    printer = LatexPrinter({"symbol_names": names})
+    sides: list[tuple[str, sympy.Basic]] = [("", expr)]
+    if isinstance(expr, sympy.core.relational.Relational):
+        sign = sympy.latex(expr.func(sympy.Symbol("a"), sympy.Symbol("b"), evaluate=False))
+        sides = [("", expr.lhs), (sign[1:-1].strip() + " ", expr.rhs)]
+    pieces: list[str] = []
+    for lead, side in sides:   # the relation sign opens its right-hand side's first piece
+        terms = printer._as_ordered_terms(side) if isinstance(side, sympy.Add) else [side]
+        for index, term in enumerate(terms):
+            if index and term.could_extract_minus_sign():
+                pieces.append("- " + _latex_term(-term, names))
+            elif index:
+                pieces.append("+ " + _latex_term(term, names))
+            else:
+                pieces.append(lead + _latex_term(term, names))
+    return pieces
+
+
+def _latex_term(term: sympy.Basic, names: dict[sympy.Symbol, str]) -> str:
+    text = sympy.latex(term, symbol_names=names)
+    return rf"\left({text}\right)" if isinstance(term, sympy.Add) else text
+
+
+def latex_width(tex: str) -> int:
+    """A rough count of the characters LaTeX math sets (commands and braces left out; a
+    fraction counts both its parts), to decide line breaks and column widths."""
+    tex = re.sub(r"\\(left|right|mathrm|displaystyle|operatorname|text|,|;|!)", "", tex)
+    tex = re.sub(r"\\[A-Za-z]+", "x", tex)
+    return len(re.sub(r"[{}^_\s$]", "", tex))
 
 
 class _Presentation(MathMLPresentationPrinter):
@@ -104,20 +146,86 @@ def _numeric_entities(markup: str) -> str:
     return _ENTITY.sub(swap, markup)
 
 
+_MINUS = (("<mo>-</mo>", "<mo>&#x2212;</mo>"), ("<mn>-", "<mo>&#x2212;</mo><mn>"))
+"""sympy writes the hyphen-minus; a reader expects the minus sign U+2212."""
+
+
+def _printer(symbols: SymbolNames) -> _Presentation:
+    return _Presentation({s.name: (("ω" if b == "omega" else b), sub)
+                          for s, (b, sub) in symbols.items()})
+
+
+def _markup(printer: _Presentation, expr: sympy.Basic) -> str:
+    inner = _numeric_entities(printer.doprint(expr))
+    for ascii_minus, minus in _MINUS:
+        inner = inner.replace(ascii_minus, minus)
+    return inner
+
+
+def _math(inner: str, display: bool) -> str:
+    mode = "block" if display else "inline"
+    return f'<math xmlns="http://www.w3.org/1998/Math/MathML" display="{mode}">{inner}</math>'
+
+
 def mathml_math(expr: sympy.Basic, symbols: SymbolNames = {}, display: bool = True) -> str:
     """A complete `<math>` element (presentation MathML) for the HTML page."""
-    printer = _Presentation({s.name: (("ω" if b == "omega" else b), sub)
-                             for s, (b, sub) in symbols.items()})
-    inner = printer.doprint(as_expr(expr))
-    mode = "block" if display else "inline"
-    return (f'<math xmlns="http://www.w3.org/1998/Math/MathML" display="{mode}">'
-            f"{_numeric_entities(inner)}</math>")
+    return _math(_markup(_printer(symbols), as_expr(expr)), display)
+
+
+def mathml_pieces(expr: sympy.Basic, symbols: SymbolNames = {}) -> list[str]:
+    """A relation or sum cut at its top-level `=` and `+`/`−` into `<math>` pieces, in
+    the order `mathml_math` prints them, so the page can wrap a long one between terms
+    (MathML Core has no line breaking: one long `<math>` would overflow or be clipped)."""
+    printer = _printer(symbols)
+    expr = as_expr(expr)
+    sides: list[tuple[str, sympy.Basic]] = [("", expr)]
+    if isinstance(expr, sympy.core.relational.Relational):
+        sign = html.escape(printer.mathml_tag(expr))
+        sides = [("", expr.lhs), (f'<mo form="infix">{sign}</mo>', expr.rhs)]
+    pieces: list[str] = []
+    for lead, side in sides:   # the relation sign opens its right-hand side's first piece
+        terms = printer._as_ordered_terms(side) if isinstance(side, sympy.Add) else [side]
+        for index, term in enumerate(terms):
+            if index and term.could_extract_minus_sign():
+                pieces.append('<mo form="infix">&#x2212;</mo>' + _markup(printer, -term))
+            elif index:
+                pieces.append('<mo form="infix">+</mo>' + _markup(printer, term))
+            else:
+                pieces.append(lead + _markup(printer, term))
+    return [_math(f"<mrow>{p}</mrow>", False) for p in pieces]
+
+
+_PROSE_MINUS = re.compile(r"(?:(?<=^)|(?<=[\s(\[=,:;/*+]))-(?=[\s\d.(A-Za-zπω√∞])")
+
+
+def prose_minus(text: str) -> str:
+    """Prose with its minus signs as U+2212: `- ` between terms and `-3` before a number or
+    symbol, not the hyphens of words (`tip-interference`) nor `--` or `->`."""
+    return _PROSE_MINUS.sub("\u2212", text)
+
+
+def report_path(file: str) -> str:
+    """A file as a report names it: relative to the working folder, so a report handed on
+    does not carry the absolute path of the machine it was made on."""
+    if not os.path.isabs(file):
+        return file
+    try:
+        return os.path.relpath(file)
+    except ValueError:   # another drive (Windows): no relative path exists
+        return os.path.basename(file)
+
+
+def where(spans: "Iterable[Any]") -> list[str]:
+    """`file:line` of each span, the file as `report_path` names it."""
+    return [f"{report_path(s.file)}:{s.line}" for s in spans]
 
 
 def cell_text(cell: Cell) -> str:
     """A table cell as plain text."""
     if cell is None:
         return "-"
+    if isinstance(cell, Name):
+        return cell.text
     if isinstance(cell, bool):
         return "yes" if cell else "no"
     if isinstance(cell, float):

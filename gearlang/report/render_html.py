@@ -9,7 +9,9 @@ import re
 import sympy
 
 from gearlang.report.derivation import Cell, Derivation, Prose, Relation, Table
-from gearlang.report.printing import as_expr, SymbolNames, float_text, mathml_math
+from gearlang.report.names import Name, name_html
+from gearlang.report.printing import (as_expr, SymbolNames, float_text, mathml_math,
+                                      mathml_pieces, prose_minus, text_math, where)
 
 STYLE = """
 body { font-family: Georgia, 'Times New Roman', serif; max-width: 60rem; margin: 2rem auto;
@@ -18,14 +20,16 @@ h1 { font-size: 1.6rem; border-bottom: 2px solid #444; padding-bottom: .3rem; }
 h2 { font-size: 1.25rem; margin-top: 2rem; border-bottom: 1px solid #bbb; }
 code { font-family: Menlo, Consolas, monospace; font-size: .9em; background: #f3f3f3;
        padding: 0 .2em; }
-.relation { display: flex; align-items: center; gap: 1.5rem; margin: .4rem 0 .4rem 1.5rem; }
-.relation .label { color: #555; min-width: 12rem; }
-.relation math { flex: 1; margin: .25rem 0; }
+.relation { display: flex; flex-wrap: wrap; align-items: baseline; column-gap: 1.5rem;
+            row-gap: .2rem; margin: .4rem 0 .4rem 1.5rem; }
+.relation .label { color: #555; flex: 0 1 18rem; }
+.relation > math { flex: 0 0 auto; margin: .25rem 0; }
+.flow { display: flex; flex-wrap: wrap; align-items: baseline; column-gap: .3em; min-width: 0; }
+.relation > .flow { flex: 1 1 24rem; margin: .25rem 0; }
 td math { font-size: 1.1em; }
-.relation .tag { color: #2a6; font-size: .9em; white-space: nowrap; }
-table { border-collapse: collapse; margin: .6rem 0 .6rem 1.5rem; display: block;
-        max-width: calc(100% - 1.5rem); overflow-x: auto; }
-math[display="block"] { max-width: 100%; overflow-x: auto; }
+.relation .tag { color: #2a6; font-size: .9em; margin-left: auto; }
+table { border-collapse: collapse; margin: .6rem 0 .6rem 1.5rem; }
+.symbol sub { font-style: normal; }
 th, td { border: 1px solid #bbb; padding: .2rem .6rem; text-align: left; }
 th { background: #eee; }
 nav .toc { columns: 2; font-size: .95em; margin: 0 0 1rem 0; }
@@ -45,24 +49,40 @@ def inline(text: str) -> str:
         if part.startswith("`") and part.endswith("`") and len(part) >= 2:
             out.append(f"<code>{html.escape(part[1:-1])}</code>")
         else:
-            out.append(html.escape(part).replace("-&gt;", "&#x2192;"))
+            out.append(html.escape(prose_minus(part)).replace("-&gt;", "&#x2192;"))
     return "".join(out)
+
+
+LONG_MATH = 48
+"""A relation or cell longer than this (in sympy's text form) is laid out as a `flow` of
+pieces that wraps between terms; a shorter one stays a single `<math>`."""
+
+
+def math_html(expr: sympy.Basic, symbols: SymbolNames, display: bool) -> str:
+    """One `<math>`, or for a long expression a wrapping `<span class="flow">` of pieces
+    (no equation may be cut or scroll out of sight: MathML Core does not break lines)."""
+    expr = as_expr(expr)
+    if len(text_math(expr)) <= LONG_MATH:
+        return mathml_math(expr, symbols, display)
+    return '<span class="flow">' + "".join(mathml_pieces(expr, symbols)) + "</span>"
 
 
 def _cell(cell: Cell, symbols: SymbolNames) -> str:
     if cell is None:
         return "&#x2013;"
+    if isinstance(cell, Name):
+        return name_html(cell)
     if isinstance(cell, bool):
         return "yes" if cell else "no"
     if isinstance(cell, float):
-        return html.escape(float_text(cell))
+        return html.escape(prose_minus(float_text(cell)))
     if isinstance(cell, (sympy.Basic, int)):
-        return mathml_math(as_expr(cell), symbols, display=False)
+        return math_html(cell, symbols, display=False)
     return inline(str(cell))
 
 
 def _where(step: Relation) -> str:
-    return ", ".join(f"{s.file}:{s.line}" for s in step.spans)
+    return ", ".join(where(step.spans))
 
 
 def _anchor(key: str, number: int) -> str:
@@ -90,7 +110,7 @@ def render_html(derivation: Derivation) -> str:
                 label = f'<span class="label">{inline(step.label)}</span>' if step.label else ""
                 tags = "; ".join(t for t in (step.equation, _where(step)) if t)
                 tag = f'<span class="tag">({html.escape(tags)})</span>' if tags else ""
-                out.append(f'<div class="relation">{label}{mathml_math(step.eq, symbols)}'
+                out.append(f'<div class="relation">{label}{math_html(step.eq, symbols, True)}'
                            f"{tag}</div>")
             elif isinstance(step, Table):
                 out.append("<table>")

@@ -7,16 +7,20 @@ import re
 import sympy
 
 from gearlang.report.derivation import Cell, Derivation, Prose, Relation, Table
-from gearlang.report.printing import as_expr, SymbolNames, float_text, latex_math
+from gearlang.report.names import Name, name_latex
+from gearlang.report.printing import (as_expr, SymbolNames, float_text, latex_math, prose_minus,
+                                      where)
 
 
 def _cell(cell: Cell, symbols: SymbolNames) -> str:
     if cell is None:
         return "–"
+    if isinstance(cell, Name):
+        return f"${name_latex(cell)}$"
     if isinstance(cell, bool):
         return "yes" if cell else "no"
     if isinstance(cell, float):
-        return float_text(cell)
+        return prose_minus(float_text(cell))
     if isinstance(cell, (sympy.Basic, int)):
         return f"${latex_math(as_expr(cell), symbols)}$".replace("|", r"\vert ")
     return prose(str(cell))
@@ -34,12 +38,12 @@ def prose(text: str) -> str:
         if part.startswith("`") and part.endswith("`") and len(part) >= 2:
             out.append(part)
         else:
-            out.append(_SPECIAL.sub(r"\\\1", part))
+            out.append(_SPECIAL.sub(r"\\\1", prose_minus(part)))
     return "".join(out)
 
 
 def _where(step: Relation) -> str:
-    return ", ".join(f"`{s.file}:{s.line}`" for s in step.spans)
+    return ", ".join(f"`{w}`" for w in where(step.spans))
 
 
 def render_md(derivation: Derivation) -> str:

@@ -6,13 +6,13 @@ import io
 import textwrap
 
 from gearlang.report.derivation import Derivation, Prose, Relation, Section, Table
-from gearlang.report.printing import cell_text, text_math
+from gearlang.report.printing import cell_text, text_math, where
 
 WIDTH = 92
 
 
 def _where(step: Relation) -> str:
-    return ", ".join(f"{s.file}:{s.line}" for s in step.spans)
+    return ", ".join(where(step.spans))
 
 
 def _relation_lines(step: Relation) -> list[str]:
