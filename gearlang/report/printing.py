@@ -195,7 +195,7 @@ def mathml_pieces(expr: sympy.Basic, symbols: SymbolNames = {}) -> list[str]:
     return [_math(f"<mrow>{p}</mrow>", False) for p in pieces]
 
 
-_PROSE_MINUS = re.compile(r"(?:(?<=^)|(?<=[\s(\[=,:;/*+]))-(?=[\s\d.(A-Za-zπω√∞])")
+_PROSE_MINUS = re.compile(r"(?:(?<=^)|(?<=[\s(\[=,:;/*+~]))-(?=[\s\d.(A-Za-zπω√∞])")
 
 
 def prose_minus(text: str) -> str:
