@@ -33,8 +33,7 @@ def main(argv: list[str]) -> int:
     os.chdir(ROOT)   # relative paths in the reports, as a user in the checkout sees them
     files = argv or sorted(str(p.relative_to(ROOT)) for p in (ROOT / "examples").glob("**/*.gear"))
     if chromium() is None or pdflatex() is None:
-        print("needs chromium and pdflatex (apt-get install chromium texlive-latex-base "
-              "texlive-latex-extra)", file=sys.stderr)
+        print("needs chromium and pdflatex (apt-get install chromium texlive-latex-base)", file=sys.stderr)
         return 2
     failed = 0
     for file in files:

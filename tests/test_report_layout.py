@@ -105,8 +105,7 @@ def test_every_equation_is_whole_and_visible_in_chromium(sample, tmp_path):
 
 def test_latex_sets_without_overfull_lines(sample, tmp_path):
     if pdflatex() is None:
-        pytest.skip("pdflatex is not installed (apt-get install texlive-latex-base "
-                    "texlive-latex-extra; .ci/run does)")
+        pytest.skip("pdflatex is not installed (apt-get install texlive-latex-base; .ci/run does)")
     status, boxes, log = overfull(render_latex(sample), tmp_path)
     assert status == 0, log
     assert boxes == []
