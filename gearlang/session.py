@@ -8,7 +8,10 @@ types. A session answers from caches keyed by what the answer depends on, never 
 - an elaborated `Compilation` by the fingerprint of every file loaded for it (each text's
   hash, how its imports resolved) and the loader's own findings, so an edit to any imported
   file, saved or in an unsaved buffer, changes the answer;
-- an `AnalysisResult` by the same fingerprint.
+- an `AnalysisResult` by the same fingerprint, and the analysis proper by the model's
+  content, spans aside (gearlang.session_reuse): an edit to a comment or to whitespace
+  elaborates to the same content, and the analysis is moved onto the new spans, not made
+  again.
 
 Files on disk are re-read on every question (a few stat and read calls): an edit saved by
 another program is seen at once. Unsaved buffers are given with `update(uri, text)`.
@@ -30,6 +33,7 @@ from gearlang.diagnostics import Diagnostic, Diagnostics, GearlangError
 from gearlang.frontend import Compilation, compile_loaded, looks_like_text
 from gearlang.limits import current
 from gearlang.semantics.imports import LoadedFile, Loader
+from gearlang.session_reuse import Unmappable, shape, transplant
 from gearlang.source import SourceFile
 from gearlang.syntax import ast
 from gearlang.syntax.parser import parse
@@ -89,6 +93,15 @@ class _Tree:
 
 
 @dataclass
+class _Analysed:
+    """An analysis proper (no front-end diagnostics) with the model and texts it came from."""
+
+    model: object
+    texts: dict[str, str]
+    result: AnalysisResult
+
+
+@dataclass
 class Snapshot:
     """What the session knows of one file now (Session.snapshot)."""
 
@@ -133,6 +146,8 @@ class Session:
         self._trees: _Lru[_Tree] = _Lru(512)
         self._compilations: _Lru[Compilation] = _Lru(16)
         self._analyses: _Lru[AnalysisResult] = _Lru(8)
+        self._contents: _Lru[_Analysed] = _Lru(8)
+        self.analyses_run = 0   # analyses made, not reused: the measure of the content cache
 
     # ------------------------------------------------------------ the editor's buffers
     def update(self, uri: str | Path, text: str | None) -> None:
@@ -159,10 +174,10 @@ class Session:
         """The analysis of every train that compiled cleanly, as `gearlang.analyze` gives
         it; cached by the same fingerprint as the compilation. A fresh result object is
         returned each time (its lists copied), sharing the cached analyses of the trains."""
-        compilation, key, _ = self._compile(path_or_text)
+        compilation, key, files = self._compile(path_or_text)
         result = self._analyses.get(key)
         if result is None:
-            result = self._analyses.put(key, _analyse(compilation))
+            result = self._analyses.put(key, self._analyse(compilation, files))
         return replace(result, trains=list(result.trains), diagnostics=list(result.diagnostics))
 
     def snapshot(self, path_or_text: str | Path) -> Snapshot:
@@ -184,9 +199,40 @@ class Session:
         """(hits, misses) of each cache, for benchmarks and tests of the cache itself."""
         return {"trees": (self._trees.hits, self._trees.misses),
                 "compilations": (self._compilations.hits, self._compilations.misses),
-                "analyses": (self._analyses.hits, self._analyses.misses)}
+                "analyses": (self._analyses.hits, self._analyses.misses),
+                "contents": (self._contents.hits, self._contents.misses)}
 
     # ------------------------------------------------------------ internals
+    def _analyse(self, compilation: Compilation, files: list[LoadedFile]) -> AnalysisResult:
+        """`gearlang.analysis.api.analyze` on a compilation already made: every train that
+        compiled cleanly is analysed, the front end's diagnostics first. An analysis of the
+        same content (spans aside) is moved onto this text's spans instead of made again."""
+        model = compilation.model
+        if model is None:
+            return AnalysisResult(None, [], list(compilation.diagnostics))
+        chosen = [t for t in model.trains if compilation.train_ok(t.name)]
+        try:
+            content: Hashable | None = (self.include_paths, current(), shape(model),
+                                        tuple(t.name for t in chosen))
+        except Unmappable:   # a model part with no content key: no reuse, never a wrong one
+            content = None
+        sources = {f.source.path: f.source for f in files}
+        cached = self._contents.get(content) if content is not None else None
+        analysed = None
+        if cached is not None:
+            try:
+                analysed = transplant(cached.result, cached.model, model, cached.texts, sources)
+            except Unmappable:
+                analysed = None
+        if analysed is None:
+            self.analyses_run += 1
+            analysed = analyze_model(model, chosen)
+            if content is not None:
+                texts = {path: source.text for path, source in sources.items()}
+                self._contents.put(content, _Analysed(model, texts, analysed))
+        return AnalysisResult(model, list(analysed.trains),
+                              list(compilation.diagnostics) + list(analysed.diagnostics))
+
     def tree(self, source: SourceFile) -> ast.File:
         """The parse tree of `source`, parsed once per (name, text, limits)."""
         key = (source.path, digest(source.text), current())
@@ -248,15 +294,3 @@ def _fingerprint(files: list[LoadedFile]) -> tuple:
 def _finding(d: Diagnostic) -> tuple:
     """A loader diagnostic as a key: an import that fails, or stops failing, is a change."""
     return (d.code, d.message, d.span.file if d.span else None, d.span.start if d.span else None)
-
-
-def _analyse(compilation: Compilation) -> AnalysisResult:
-    """`gearlang.analysis.api.analyze` on a compilation already made: every train that
-    compiled cleanly is analysed, the front end's diagnostics first."""
-    model = compilation.model
-    if model is None:
-        return AnalysisResult(None, [], list(compilation.diagnostics))
-    chosen = [t for t in model.trains if compilation.train_ok(t.name)]
-    result = analyze_model(model, chosen)
-    result.diagnostics = list(compilation.diagnostics) + result.diagnostics
-    return result

@@ -39,6 +39,7 @@ STAGES: dict[str, int] = {
     "frontend": 4,     # syntax + semantics -> model, for one file or text
     "analysis": 5,
     "session": 6,
+    "session_reuse": 6,   # moving a cached analysis onto an edited text's spans
     "report": 7, "cad": 7, "search": 7,
     "lsp": 7,          # the language server: session + syntax (fmt), fed by no sibling
     "commands": 8,

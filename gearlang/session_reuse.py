@@ -1,0 +1,237 @@
+"""Reusing an analysis across edits that change no model content (comments, whitespace).
+
+An edit to a comment moves every span after it but changes nothing the analysis reads. The
+session keys its analyses on `shape(model)` (the model's content, spans aside) and, when an
+edited text elaborates to the same shape, moves the cached result onto the new model with
+`transplant`: every span is carried to the same token of the new text, every model object
+replaced by its counterpart in the new model. The result is then the one a cold analysis of
+the new text gives; when a span cannot be carried exactly, `Unmappable` says to analyse again.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import enum
+import fractions
+import types
+from pathlib import PurePath
+from typing import Any, Callable
+
+import sympy
+
+from gearlang.source import SourceFile, Span
+
+__all__ = ["Unmappable", "shape", "offset_map", "transplant"]
+
+_ATOMS: tuple[type, ...] = (str, bytes, int, float, complex, bool, type(None), enum.Enum,
+                            sympy.Basic, type, types.FunctionType, types.BuiltinFunctionType,
+                            types.MethodType, types.ModuleType, PurePath, fractions.Fraction,
+                            range, sympy.MatrixBase)
+_FOREIGN = ("sympy", "mpmath", "numpy", "lark")   # libraries' objects carry no span of ours
+
+
+class Unmappable(Exception):
+    """A span or object of the cached result has no exact counterpart: analyse again."""
+
+
+def _atom(obj: object) -> bool:
+    return isinstance(obj, _ATOMS) or type(obj).__module__.split(".", 1)[0] in _FOREIGN
+
+
+def shape(obj: object) -> object:
+    """A hashable image of a model (or any part of it) without its spans: equal for two
+    models exactly when they differ in spans only (fields with compare=False left out,
+    as the model's own equality does; types kept, so 1, 1.0 and True differ)."""
+    if isinstance(obj, Span) or isinstance(obj, SourceFile):
+        return None
+    if isinstance(obj, sympy.Basic):
+        return obj
+    if isinstance(obj, (str, int, float, bool, type(None), enum.Enum)):
+        return (type(obj), obj)
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return (type(obj),) + tuple(shape(getattr(obj, f.name))
+                                    for f in dataclasses.fields(obj) if f.compare)
+    if isinstance(obj, dict):
+        return (dict,) + tuple((shape(k), shape(v)) for k, v in obj.items())
+    if isinstance(obj, (list, tuple)):
+        return (type(obj),) + tuple(shape(v) for v in obj)
+    if isinstance(obj, (set, frozenset)):
+        return (frozenset, frozenset(shape(v) for v in obj))
+    raise Unmappable(f"no content key for {type(obj).__name__}")
+
+
+def _kept(text: str) -> list[int]:
+    """The offsets of the characters the lexer keeps: every character outside comments
+    and whitespace (grammar/gearlang.lark: COMMENT, BLOCK_COMMENT, %ignore), strings whole."""
+    kept: list[int] = []
+    i, n = 0, len(text)
+    while i < n:
+        char = text[i]
+        if char in " \t\f\r\n":
+            i += 1
+        elif text.startswith("//", i):
+            end = text.find("\n", i)
+            i = n if end < 0 else end
+        elif text.startswith("/*", i):
+            end = text.find("*/", i + 2)
+            i = n if end < 0 else end + 2
+        elif char == '"':
+            kept.append(i)
+            i += 1
+            while i < n and text[i] not in '"\n':
+                if text[i] == "\\" and i + 1 < n:
+                    kept.append(i)
+                    i += 1
+                kept.append(i)
+                i += 1
+            if i < n and text[i] == '"':
+                kept.append(i)
+                i += 1
+        else:
+            kept.append(i)
+            i += 1
+    return kept
+
+
+def offset_map(old: str, new: str) -> Callable[[int, bool], int]:
+    """old offset -> new offset, for two texts whose kept characters (`_kept`) are the same
+    sequence: a start goes to the same kept character, an end to just after the same one."""
+    old_kept, new_kept = _kept(old), _kept(new)
+    if len(old_kept) != len(new_kept) or any(old[a] != new[b] for a, b in zip(old_kept, new_kept)):
+        raise Unmappable("the texts differ outside comments and whitespace")
+    rank = {offset: k for k, offset in enumerate(old_kept)}
+
+    def move(offset: int, is_end: bool) -> int:
+        if is_end:
+            k = rank.get(offset - 1)
+            if k is None:
+                raise Unmappable(f"span end {offset} is not just after a kept character")
+            return new_kept[k] + 1
+        k = rank.get(offset)
+        if k is None:
+            if offset == len(old) and len(old_kept) == len(new_kept):
+                return len(new)
+            raise Unmappable(f"span start {offset} is not on a kept character")
+        return new_kept[k]
+
+    return move
+
+
+def _pair(old: object, new: object, into: dict[int, object]) -> None:
+    """Record id(old part) -> new part for every dataclass, list and dict of two models
+    equal in `shape`, walking them side by side."""
+    if old is new or _atom(old) or isinstance(old, (Span, SourceFile)):
+        return
+    if dataclasses.is_dataclass(old):
+        into[id(old)] = new
+        for f in dataclasses.fields(old):
+            _pair(getattr(old, f.name), getattr(new, f.name), into)
+    elif isinstance(old, dict):
+        into[id(old)] = new
+        for (_, a), (_, b) in zip(old.items(), new.items()):   # type: ignore[attr-defined]
+            _pair(a, b, into)
+    elif isinstance(old, (list, tuple)):
+        if isinstance(old, list):
+            into[id(old)] = new
+        for a, b in zip(old, new):   # type: ignore[call-overload]
+            _pair(a, b, into)
+
+
+class _Mover:
+    """Copies a cached result onto the new model: spans moved, model parts swapped."""
+
+    def __init__(self, counterparts: dict[int, object], sources: dict[str, SourceFile],
+                 moves: dict[str, Callable[[int, bool], int]]) -> None:
+        self.memo: dict[int, object] = dict(counterparts)
+        self.keep: list[object] = []     # keeps ids in memo from being reused
+        self.sources, self.moves = sources, moves
+
+    def span(self, span: Span) -> Span:
+        path = span.source.path
+        move = self.moves.get(path)
+        if move is None:
+            return span          # a file the edit did not touch: offsets stand
+        source = self.sources[path]
+        return source.span(move(span.start, False), move(span.end, True) if span.end > span.start
+                           else move(span.start, False))
+
+    def __call__(self, obj: Any) -> Any:
+        if _atom(obj):
+            return obj
+        done = self.memo.get(id(obj))
+        if done is not None:
+            return done
+        if isinstance(obj, Span):
+            return self.span(obj)
+        if isinstance(obj, SourceFile):
+            return self.sources.get(obj.path, obj) if obj.path in self.moves else obj
+        self.keep.append(obj)
+        if type(obj) is tuple:
+            out: Any = tuple(self(v) for v in obj)
+        elif isinstance(obj, tuple) and hasattr(obj, "_fields"):   # a namedtuple
+            out = type(obj)(*(self(v) for v in obj))
+        elif isinstance(obj, (frozenset, set)):
+            out = type(obj)(self(v) for v in obj)
+        elif type(obj) is list:
+            out = []
+            self.memo[id(obj)] = out
+            out.extend(self(v) for v in obj)
+        elif type(obj) is dict:
+            out = {}
+            self.memo[id(obj)] = out
+            for k, v in obj.items():
+                out[self(k)] = self(v)
+        else:
+            out = self._object(obj)
+        self.memo[id(obj)] = out
+        return out
+
+    def _object(self, obj: Any) -> Any:
+        cls = type(obj)
+        if isinstance(obj, (dict, list)):    # OrderedDict, defaultdict, a list subclass
+            out = copy.copy(obj)
+            self.memo[id(obj)] = out
+            if isinstance(obj, dict):
+                out.clear()
+                out.update((self(k), self(v)) for k, v in obj.items())
+            else:
+                out[:] = [self(v) for v in obj]
+            return out
+        if isinstance(obj, tuple) or not (hasattr(obj, "__dict__") or _slots(cls)):
+            raise Unmappable(f"cannot copy a {cls.__name__}")
+        out = object.__new__(cls)
+        self.memo[id(obj)] = out
+        for name in _slots(cls):
+            if hasattr(obj, name):
+                object.__setattr__(out, name, self(getattr(obj, name)))
+        if hasattr(obj, "__dict__"):
+            for name, value in vars(obj).items():
+                object.__setattr__(out, name, self(value))
+        return out
+
+
+def _slots(cls: type) -> tuple[str, ...]:
+    names: list[str] = []
+    for klass in cls.__mro__:
+        for name in getattr(klass, "__slots__", ()):
+            if name not in ("__dict__", "__weakref__") and name not in names:
+                names.append(name)
+    return tuple(names)
+
+
+def transplant(result: Any, old_model: object, new_model: object,
+               old_texts: dict[str, str], new_sources: dict[str, SourceFile]) -> Any:
+    """`result` (made from `old_model`) as made from `new_model`, equal to it in `shape`:
+    spans of the files whose text changed moved by `offset_map`, model parts swapped for the
+    new model's. `old_texts`/`new_sources`: each loaded file's text then and source now."""
+    moves: dict[str, Callable[[int, bool], int]] = {}
+    for path, text in old_texts.items():
+        source = new_sources.get(path)
+        if source is None:
+            raise Unmappable(f"{path} is no longer loaded")
+        if source.text != text:
+            moves[path] = offset_map(text, source.text)
+    counterparts: dict[int, object] = {}
+    _pair(old_model, new_model, counterparts)
+    return _Mover(counterparts, new_sources, moves)(result)

@@ -1,0 +1,118 @@
+"""The session's content cache: an edit that changes no model content costs no analysis.
+
+Every answer is compared with a cold `gearlang.analyze` of the final text, in every report
+format and diagnostic by diagnostic (spans included): moving a cached analysis onto the new
+spans must give exactly what analysing the new text gives. The cache is tested by counting
+calls of the analysis (never by timing).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import gearlang
+import gearlang.session
+from gearlang import Session
+from gearlang.report import report
+from gearlang.session_reuse import Unmappable, offset_map, shape
+
+ROOT = Path(__file__).resolve().parent.parent
+FORMATS = ("json", "text")
+
+
+def _counted(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """Count the session's calls of the analysis proper."""
+    calls: list[int] = []
+    real = gearlang.session.analyze_model
+
+    def counting(*args, **kwargs):
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(gearlang.session, "analyze_model", counting)
+    return calls
+
+
+def _same_as_cold(result: gearlang.AnalysisResult, path: Path) -> None:
+    cold = gearlang.analyze(str(path))
+    assert [d.to_json() for d in result.diagnostics] == [d.to_json() for d in cold.diagnostics]
+    for fmt in FORMATS:
+        assert report(result, fmt, file=str(path)) == report(cold, fmt, file=str(path)), fmt
+
+
+def _comment_edits(text: str) -> str:
+    """Comments typed at the ends of code lines, a block comment and blank lines before
+    the train, a letter typed into every existing comment, tabs for some indents."""
+    out = []
+    for i, line in enumerate(text.split("\n")):
+        if line.startswith("train"):
+            out.append("/* a block\n   comment */\n")
+        if "//" in line:
+            line = line.replace("//", "//x", 1)
+        elif line.strip() and i % 2:
+            line += "   // typed"
+        out.append(line.replace("    ", "\t", 1) if i % 3 == 0 else line)
+    return "\n".join(out)
+
+
+@pytest.mark.parametrize("name", ["reducer.gear", "worm_reducer.gear", "bicycle_hub.gear"])
+def test_comment_and_whitespace_edits_reuse_the_analysis(
+        name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    calls = _counted(monkeypatch)
+    path = tmp_path / name
+    text = (ROOT / "examples" / name).read_text(encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
+    session = Session(include_paths=[ROOT / "examples"])
+    session.analyze(path)
+    session.update(path, text.replace("\n", "  // one\n", 1))      # an unsaved buffer
+    session.analyze(path)
+    session.update(path, None)
+    path.write_text(_comment_edits(text), encoding="utf-8")          # then saved, edited more
+    result = session.analyze(path)
+    assert len(calls) == 1, "a comment or whitespace edit analysed the file again"
+    _same_as_cold(result, path)
+
+
+def test_a_value_edit_is_analysed_again(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    calls = _counted(monkeypatch)
+    path = tmp_path / "reducer.gear"
+    text = (ROOT / "examples" / "reducer.gear").read_text(encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
+    session = Session()
+    session.analyze(path)
+    path.write_text(text.replace("teeth = 64", "teeth = 65"), encoding="utf-8")
+    result = session.analyze(path)
+    assert len(calls) == 2
+    _same_as_cold(result, path)
+
+
+def test_offsets_move_with_comments_and_whitespace() -> None:
+    old = 'param a = 1 "x // y"  // note\ntrain t {}'
+    new = '/* c */ param  a = 1 "x // y"\n\n\ttrain t {}  // more'
+    move = offset_map(old, new)
+    for token in ("param", "a", "1", '"x // y"', "train", "{", "}"):
+        start = old.index(token) if token != "a" else old.index(" a ") + 1
+        end = start + len(token)
+        assert new[move(start, False):move(end, True)] == token
+
+
+@pytest.mark.parametrize("new", [
+    'param a = 1 "x // z"  // note\ntrain t {}',      # inside a string: not a comment
+    'param a = 2 "x // y"  // note\ntrain t {}',      # a value
+    'param a = 1 "x // y"  /* note\ntrain t {}',      # the train commented out
+])
+def test_offsets_do_not_move_past_a_real_edit(new: str) -> None:
+    with pytest.raises(Unmappable):
+        offset_map('param a = 1 "x // y"  // note\ntrain t {}', new)
+
+
+def test_the_content_key_leaves_out_spans_only() -> None:
+    text = (ROOT / "examples" / "reducer.gear").read_text(encoding="utf-8")
+    base = gearlang.compile(text).model
+    commented = gearlang.compile(_comment_edits(text)).model
+    shifted = gearlang.compile(text.replace("profile_shift = 0.1)", "profile_shift = 0.2)", 1)).model
+    assert base != commented                      # the spans moved
+    assert shape(base) == shape(commented)
+    assert shape(base) != shape(shifted)
