@@ -24,23 +24,43 @@ import os
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Generic, Hashable, Iterable, TypeVar
+from typing import Any, Generic, Hashable, Iterable, TypeVar
 from urllib.parse import unquote, urlparse
 
-from gearlang.analysis.api import analyze_model
-from gearlang.analysis.result import AnalysisResult
+from gearlang.analysis.api import analyze_model, analyze_train
+from gearlang.analysis.deadline import TrainBudget
+from gearlang.analysis.result import AnalysisResult, TrainAnalysis
 from gearlang.diagnostics import Diagnostic, Diagnostics, GearlangError
 from gearlang.frontend import Compilation, compile_loaded, looks_like_text
 from gearlang.limits import current
 from gearlang.semantics.imports import LoadedFile, Loader
 from gearlang.session_reuse import Unmappable, shape, transplant
 from gearlang.source import SourceFile
+from gearlang.model import Train
 from gearlang.syntax import ast
 from gearlang.syntax.parser import parse
 
 __all__ = ["Session", "Snapshot", "path_of"]
 
 V = TypeVar("V")
+
+# What a train's kinematics (analysis.api.analyze_train and gearlang.analysis.kinematics)
+# never reads: the tooth form, widths, clearances, losses and requirements are the other
+# rooms'. A train that differs in these only has the same kinematics.
+KINEMATICS_IGNORE = frozenset({
+    ("Gear", "face_width"), ("Gear", "profile_shift"), ("Gear", "pressure_angle"),
+    ("Gear", "tooth_system"), ("Mesh", "backlash"), ("Mesh", "efficiency"),
+    ("Mesh", "friction"), ("Train", "requirements"), ("Train", "search")})
+# The rooms' checks (analysis.api.HOOKS) that read the model and the kinematics only, and
+# what of the model each never reads (its key leaves that out; the kinematics follow from
+# the rest, as every set here holds KINEMATICS_IGNORE's complement). The others (pairs,
+# noncircular, efficiency, requirements read face widths or earlier rooms' results) run
+# again on every new model.
+HOOK_IGNORE: dict[str, frozenset[tuple[str, str]]] = {
+    "constraints": frozenset({("Gear", "face_width"), ("Mesh", "efficiency"), ("Mesh", "friction"),
+                              ("Train", "requirements"), ("Train", "search")}),
+    "circulating_power": KINEMATICS_IGNORE,
+}
 
 
 class _Lru(Generic[V]):
@@ -98,7 +118,7 @@ class _Analysed:
 
     model: object
     texts: dict[str, str]
-    result: AnalysisResult
+    result: Any   # an AnalysisResult, or one train's TrainAnalysis before the other rooms
 
 
 @dataclass
@@ -147,6 +167,8 @@ class Session:
         self._compilations: _Lru[Compilation] = _Lru(16)
         self._analyses: _Lru[AnalysisResult] = _Lru(8)
         self._contents: _Lru[_Analysed] = _Lru(8)
+        self._kinematics: _Lru[_Analysed] = _Lru(16)
+        self._checks: _Lru[_Analysed] = _Lru(32)
         self.analyses_run = 0   # analyses made, not reused: the measure of the content cache
 
     # ------------------------------------------------------------ the editor's buffers
@@ -200,7 +222,9 @@ class Session:
         return {"trees": (self._trees.hits, self._trees.misses),
                 "compilations": (self._compilations.hits, self._compilations.misses),
                 "analyses": (self._analyses.hits, self._analyses.misses),
-                "contents": (self._contents.hits, self._contents.misses)}
+                "contents": (self._contents.hits, self._contents.misses),
+                "kinematics": (self._kinematics.hits, self._kinematics.misses),
+                "checks": (self._checks.hits, self._checks.misses)}
 
     # ------------------------------------------------------------ internals
     def _analyse(self, compilation: Compilation, files: list[LoadedFile]) -> AnalysisResult:
@@ -226,7 +250,8 @@ class Session:
                 analysed = None
         if analysed is None:
             self.analyses_run += 1
-            analysed = analyze_model(model, chosen)
+            analysed = analyze_model(model, chosen, kinematics=self._kinematics_of(sources),
+                                     hook=self._checks_of(sources))
             if content is not None:
                 texts = {path: source.text for path, source in sources.items()}
                 self._contents.put(content, _Analysed(model, texts, analysed))
@@ -246,6 +271,61 @@ class Session:
         if cached.tree is None:
             raise GearlangError(cached.diagnostics)
         return cached.tree
+
+    def _kinematics_of(self, sources: dict[str, SourceFile]):
+        """`analyze_train`, from the cache when a train of the same kinematic content (spans
+        and KINEMATICS_IGNORE aside) was analysed: a face width or a requirement edited
+        costs the other rooms' checks only. Only a wholly symbolic answer is kept."""
+        texts = {path: source.text for path, source in sources.items()}
+
+        def kinematics(train: Train, budget: TrainBudget) -> TrainAnalysis:
+            try:
+                key: Hashable | None = (self.include_paths, current(),
+                                        shape(train, KINEMATICS_IGNORE))
+            except Unmappable:
+                key = None
+            cached = self._kinematics.get(key) if key is not None else None
+            if cached is not None:
+                try:
+                    return transplant(cached.result, cached.model, train, cached.texts,
+                                      sources, edited=True)
+                except Unmappable:
+                    pass
+            analysis = analyze_train(train, budget)
+            if key is not None and budget.numeric is None and not budget.fell_back:
+                # a copy before the other rooms fill its lists in
+                self._kinematics.put(key, _Analysed(train, texts, transplant(
+                    analysis, train, train, {}, {})))
+            return analysis
+
+        return kinematics
+
+    def _checks_of(self, sources: dict[str, SourceFile]):
+        """Run a room's check (analysis.api.run_hooks), from the cache when it is in
+        HOOK_IGNORE and a train equal in what it reads was checked: its (items, diagnostics)
+        moved onto this train's spans."""
+        texts = {path: source.text for path, source in sources.items()}
+
+        def check(slot: str, function: Any, train: Train, analysis: TrainAnalysis) -> tuple:
+            ignore = HOOK_IGNORE.get(slot)
+            try:
+                key = None if ignore is None else (slot, self.include_paths, current(),
+                                                    shape(train, ignore))
+            except Unmappable:
+                key = None
+            cached = self._checks.get(key) if key is not None else None
+            if cached is not None:
+                try:
+                    return transplant(cached.result, cached.model, train, cached.texts,
+                                      sources, edited=True)
+                except Unmappable:
+                    pass
+            found = function(train, analysis)
+            if key is not None:
+                self._checks.put(key, _Analysed(train, texts, transplant(found, train, train, {}, {})))
+            return found
+
+        return check
 
     def _loader(self) -> _SessionLoader:
         return _SessionLoader(Diagnostics(), self.include_paths, session=self)

@@ -39,10 +39,17 @@ def _atom(obj: object) -> bool:
     return isinstance(obj, _ATOMS) or type(obj).__module__.split(".", 1)[0] in _FOREIGN
 
 
-def shape(obj: object) -> object:
+def shape(obj: object, omit: frozenset[tuple[str, str]] = frozenset()) -> object:
     """A hashable image of a model (or any part of it) without its spans: equal for two
     models exactly when they differ in spans only (fields with compare=False left out,
-    as the model's own equality does; types kept, so 1, 1.0 and True differ)."""
+    as the model's own equality does; types kept, so 1, 1.0 and True differ). `omit`:
+    (class name, field) pairs left out too, for a key of what one stage reads."""
+    if omit:
+        return _shape(obj, omit)
+    return _shape(obj, frozenset())
+
+
+def _shape(obj: object, omit: frozenset[tuple[str, str]]) -> object:
     if isinstance(obj, Span) or isinstance(obj, SourceFile):
         return None
     if isinstance(obj, sympy.Basic):
@@ -50,14 +57,16 @@ def shape(obj: object) -> object:
     if isinstance(obj, (str, int, float, bool, type(None), enum.Enum)):
         return (type(obj), obj)
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return (type(obj),) + tuple(shape(getattr(obj, f.name))
-                                    for f in dataclasses.fields(obj) if f.compare)
+        name = type(obj).__name__
+        return (type(obj),) + tuple(_shape(getattr(obj, f.name), omit)
+                                    for f in dataclasses.fields(obj)
+                                    if f.compare and (name, f.name) not in omit)
     if isinstance(obj, dict):
-        return (dict,) + tuple((shape(k), shape(v)) for k, v in obj.items())
+        return (dict,) + tuple((_shape(k, omit), _shape(v, omit)) for k, v in obj.items())
     if isinstance(obj, (list, tuple)):
-        return (type(obj),) + tuple(shape(v) for v in obj)
+        return (type(obj),) + tuple(_shape(v, omit) for v in obj)
     if isinstance(obj, (set, frozenset)):
-        return (frozenset, frozenset(shape(v) for v in obj))
+        return (frozenset, frozenset(_shape(v, omit) for v in obj))
     raise Unmappable(f"no content key for {type(obj).__name__}")
 
 
@@ -94,11 +103,15 @@ def _kept(text: str) -> list[int]:
     return kept
 
 
-def offset_map(old: str, new: str) -> Callable[[int, bool], int]:
+def offset_map(old: str, new: str, edited: bool = False) -> Callable[[int, bool], int]:
     """old offset -> new offset, for two texts whose kept characters (`_kept`) are the same
-    sequence: a start goes to the same kept character, an end to just after the same one."""
+    sequence: a start goes to the same kept character, an end to just after the same one.
+    `edited`: the texts may differ in one stretch too; offsets before it stay, those after
+    it move by the change of length, and one inside it is `Unmappable`."""
     old_kept, new_kept = _kept(old), _kept(new)
     if len(old_kept) != len(new_kept) or any(old[a] != new[b] for a, b in zip(old_kept, new_kept)):
+        if edited:
+            return _around_edit(old, new)
         raise Unmappable("the texts differ outside comments and whitespace")
     rank = {offset: k for k, offset in enumerate(old_kept)}
 
@@ -118,40 +131,80 @@ def offset_map(old: str, new: str) -> Callable[[int, bool], int]:
     return move
 
 
-def _pair(old: object, new: object, into: dict[int, object]) -> None:
+def _around_edit(old: str, new: str) -> Callable[[int, bool], int]:
+    """The offset map of one contiguous edit: the common head and tail stay in place."""
+    limit = min(len(old), len(new))
+    head = 0
+    while head < limit and old[head] == new[head]:
+        head += 1
+    tail = 0
+    while tail < limit - head and old[-1 - tail] == new[-1 - tail]:
+        tail += 1
+    after, delta = len(old) - tail, len(new) - len(old)
+
+    def glued(offset: int) -> bool:   # inside a word or number: the edit may have moved it
+        return 0 < offset < len(old) and _word(old[offset - 1]) and _word(old[offset])
+
+    def move(offset: int, is_end: bool) -> int:
+        if (offset < head or offset == head and not glued(offset)) if is_end else offset < head:
+            return offset
+        if (offset - 1 >= after) if is_end else (offset > after or offset == after and not glued(offset)):
+            return offset + delta
+        raise Unmappable(f"offset {offset} is inside the edit")
+
+    return move
+
+
+def _word(char: str) -> bool:
+    return char.isalnum() or char in "_."
+
+
+def _pair(old: object, new: object, into: dict[int, object],
+          spans: dict[tuple[str, int, int], Span]) -> None:
     """Record id(old part) -> new part for every dataclass, list and dict of two models
-    equal in `shape`, walking them side by side."""
-    if old is new or _atom(old) or isinstance(old, (Span, SourceFile)):
+    equal in `shape` (the fields a key left out may differ), walking them side by side,
+    and each old span (file, start, end) -> the new one in the same place of the model."""
+    if isinstance(old, Span):
+        if isinstance(new, Span) and old.source.path == new.source.path:
+            spans.setdefault((old.source.path, old.start, old.end), new)
+        return
+    if _atom(old) or isinstance(old, SourceFile) or type(old) is not type(new):
         return
     if dataclasses.is_dataclass(old):
         into[id(old)] = new
         for f in dataclasses.fields(old):
-            _pair(getattr(old, f.name), getattr(new, f.name), into)
+            _pair(getattr(old, f.name), getattr(new, f.name), into, spans)
     elif isinstance(old, dict):
         into[id(old)] = new
-        for (_, a), (_, b) in zip(old.items(), new.items()):   # type: ignore[attr-defined]
-            _pair(a, b, into)
+        if len(old) == len(new):    # type: ignore[arg-type]
+            for (_, a), (_, b) in zip(old.items(), new.items()):   # type: ignore[attr-defined]
+                _pair(a, b, into, spans)
     elif isinstance(old, (list, tuple)):
         if isinstance(old, list):
             into[id(old)] = new
-        for a, b in zip(old, new):   # type: ignore[call-overload]
-            _pair(a, b, into)
+        if len(old) == len(new):    # type: ignore[arg-type]
+            for a, b in zip(old, new):   # type: ignore[call-overload]
+                _pair(a, b, into, spans)
 
 
 class _Mover:
     """Copies a cached result onto the new model: spans moved, model parts swapped."""
 
-    def __init__(self, counterparts: dict[int, object], sources: dict[str, SourceFile],
+    def __init__(self, counterparts: dict[int, object], spans: dict[tuple[str, int, int], Span],
+                 sources: dict[str, SourceFile],
                  moves: dict[str, Callable[[int, bool], int]]) -> None:
         self.memo: dict[int, object] = dict(counterparts)
         self.keep: list[object] = []     # keeps ids in memo from being reused
-        self.sources, self.moves = sources, moves
+        self.spans, self.sources, self.moves = spans, sources, moves
 
     def span(self, span: Span) -> Span:
         path = span.source.path
         move = self.moves.get(path)
         if move is None:
             return span          # a file the edit did not touch: offsets stand
+        same = self.spans.get((path, span.start, span.end))
+        if same is not None:     # the span of a model part: where that part is now
+            return same
         source = self.sources[path]
         return source.span(move(span.start, False), move(span.end, True) if span.end > span.start
                            else move(span.start, False))
@@ -221,17 +274,22 @@ def _slots(cls: type) -> tuple[str, ...]:
 
 
 def transplant(result: Any, old_model: object, new_model: object,
-               old_texts: dict[str, str], new_sources: dict[str, SourceFile]) -> Any:
+               old_texts: dict[str, str], new_sources: dict[str, SourceFile],
+               edited: bool = False) -> Any:
     """`result` (made from `old_model`) as made from `new_model`, equal to it in `shape`:
-    spans of the files whose text changed moved by `offset_map`, model parts swapped for the
-    new model's. `old_texts`/`new_sources`: each loaded file's text then and source now."""
+    spans of the files whose text changed moved by `offset_map` (`edited`: one stretch of
+    each may differ, for a stage whose key leaves out what changed there), model parts
+    swapped for the new model's. `old_texts`/`new_sources`: each loaded file's text then
+    and source now. With `old_model is new_model` and no texts, a copy that shares the
+    model and every immutable part (a snapshot before later stages fill the lists in)."""
     moves: dict[str, Callable[[int, bool], int]] = {}
     for path, text in old_texts.items():
         source = new_sources.get(path)
         if source is None:
             raise Unmappable(f"{path} is no longer loaded")
         if source.text != text:
-            moves[path] = offset_map(text, source.text)
+            moves[path] = offset_map(text, source.text, edited)
     counterparts: dict[int, object] = {}
-    _pair(old_model, new_model, counterparts)
-    return _Mover(counterparts, new_sources, moves)(result)
+    spans: dict[tuple[str, int, int], Span] = {}
+    _pair(old_model, new_model, counterparts, spans)
+    return _Mover(counterparts, spans, new_sources, moves)(result)

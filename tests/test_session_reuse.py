@@ -14,6 +14,7 @@ import pytest
 
 import gearlang
 import gearlang.session
+from gearlang.analysis import api
 from gearlang import Session
 from gearlang.report import report
 from gearlang.session_reuse import Unmappable, offset_map, shape
@@ -75,16 +76,45 @@ def test_comment_and_whitespace_edits_reuse_the_analysis(
     _same_as_cold(result, path)
 
 
-def test_a_value_edit_is_analysed_again(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    calls = _counted(monkeypatch)
+def _stages_counted(monkeypatch: pytest.MonkeyPatch) -> dict[str, int]:
+    """Count the runs of the kinematics and of each room's check."""
+    runs: dict[str, int] = {}
+
+    def counting(name: str, function):
+        def run(*args, **kwargs):
+            runs[name] = runs.get(name, 0) + 1
+            return function(*args, **kwargs)
+        return run
+
+    monkeypatch.setattr(gearlang.session, "analyze_train",
+                        counting("kinematics", gearlang.session.analyze_train))
+    monkeypatch.setattr(api, "HOOKS", tuple((counting(slot, f), slot) for f, slot in api.HOOKS))
+    return runs
+
+
+@pytest.mark.parametrize("edit, again", [
+    # the face width: read by the pair geometry and what follows it, not the kinematics
+    (("face_width   10mm", "face_width   12mm"),
+     {"kinematics": 1, "constraints": 1, "circulating_power": 1, "pairs": 2, "noncircular": 2,
+      "efficiency": 2, "requirements": 2}),
+    # a tooth count: everything again
+    (("teeth = 64", "teeth = 65"),
+     {"kinematics": 2, "constraints": 2, "circulating_power": 2, "pairs": 2, "noncircular": 2,
+      "efficiency": 2, "requirements": 2}),
+])
+def test_a_value_edit_runs_only_what_reads_that_value(
+        edit: tuple[str, str], again: dict[str, int], tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    runs = _stages_counted(monkeypatch)
     path = tmp_path / "reducer.gear"
     text = (ROOT / "examples" / "reducer.gear").read_text(encoding="utf-8")
+    assert edit[0] in text
     path.write_text(text, encoding="utf-8")
     session = Session()
     session.analyze(path)
-    path.write_text(text.replace("teeth = 64", "teeth = 65"), encoding="utf-8")
+    path.write_text(text.replace(*edit).replace("\n", "\n// moved down a line\n", 1), encoding="utf-8")
     result = session.analyze(path)
-    assert len(calls) == 2
+    assert runs == again
     _same_as_cold(result, path)
 
 

@@ -81,30 +81,39 @@ def analyze_compilation(compilation: Compilation, train: str | None = None) -> A
     return result
 
 
-def analyze_model(model: Model, trains_: Iterable[Train] | None = None) -> AnalysisResult:
+def analyze_model(model: Model, trains_: Iterable[Train] | None = None,
+                  kinematics: Callable[[Train, TrainBudget], TrainAnalysis] | None = None,
+                  hook: Callable[[str, Callable, Train, TrainAnalysis], tuple] | None = None,
+                  ) -> AnalysisResult:
     """Analyse every train of a compiled model (or only `trains_`): kinematics first, then
     the other rooms, each train within its symbolic budget (Limits.symbolic_seconds,
-    gearlang.analysis.deadline)."""
+    gearlang.analysis.deadline). `kinematics`: what gives a train's kinematics in place of
+    `analyze_train` (gearlang.session's, from its cache when the train's kinematic content
+    is unchanged); `hook(slot, check, train, analysis)`: what runs one room's check while
+    the budget is symbolic (the session's, from its cache by what that check reads)."""
     trains: list[TrainAnalysis] = []
     diagnostics: list[dg.Diagnostic] = []
     for train in model.trains if trains_ is None else trains_:
         budget = TrainBudget(current().symbolic_seconds)
         try:
-            analysis = analyze_train(train, budget)
+            analysis = (kinematics or analyze_train)(train, budget)
         except _OutOfTime:   # not even its mobility: the train has no results to show
             diagnostics.extend(budget.diagnostics(train.name, train.span))
             continue
-        run_hooks(train, analysis, budget)
+        run_hooks(train, analysis, budget, hook)
         analysis.diagnostics.extend(budget.diagnostics(train.name, train.span))
         trains.append(analysis)
         diagnostics.extend(analysis.diagnostics)
     return AnalysisResult(model, trains, diagnostics)
 
 
-def run_hooks(train: Train, analysis: TrainAnalysis, budget: TrainBudget | None = None) -> None:
+def run_hooks(train: Train, analysis: TrainAnalysis, budget: TrainBudget | None = None,
+              hook: Callable[[str, Callable, Train, TrainAnalysis], tuple] | None = None) -> None:
     """Run the other rooms' checks on one analysed train, filling their slots; once the
-    symbolic budget is spent, on the train with its parameters' values substituted."""
+    symbolic budget is spent, on the train with its parameters' values substituted.
+    `hook`: runs a check in place of calling it (analyze_model)."""
     budget = budget or TrainBudget(current().symbolic_seconds)
+    call = hook or (lambda slot, function, train_, analysis_: function(train_, analysis_))
     bound: list[Train] = []
 
     def numeric(function: Callable) -> tuple[list, list[dg.Diagnostic]]:
@@ -112,7 +121,8 @@ def run_hooks(train: Train, analysis: TrainAnalysis, budget: TrainBudget | None 
         return function(bound[0], analysis)
 
     for function, slot in HOOKS:
-        items, diags = budget.run(HOOK_PARTS[slot], lambda f=function: f(train, analysis),
+        items, diags = budget.run(HOOK_PARTS[slot],
+                                  lambda f=function, s=slot: call(s, f, train, analysis),
                                   numeric=lambda f=function: numeric(f), default=([], []))
         getattr(analysis, slot).extend(items)
         analysis.diagnostics.extend(diags)
