@@ -12,8 +12,13 @@ eight-speed zf_8hp.gear when present, else simpson_3speed.gear) it times, median
   parser is built, nothing is cached by content);
 - **session, unchanged**: `Session.check` / `Session.analyze` of the same text again;
 - **session, comment edit**: one character typed into the first comment line (a new text:
-  the file is parsed and elaborated again, and analysed again);
-- **session, value edit**: one digit of `face_width` changed (the model changes).
+  the file is parsed and elaborated again; the model's content is unchanged, so the cached
+  analysis is moved onto the new spans, gearlang.session_reuse);
+- **session, value edit**: one digit of `face_width` changed, never back to the file's own
+  (the model changes: the kinematics, constraints and circulating power come from the
+  session's stage caches, which do not read face widths; the pair geometry, losses and
+  requirements run again). An edit the kinematics read (a tooth count) costs a full
+  analysis, as the cold call.
 
 Each edit is a text not seen before in the run, given as an unsaved buffer
 (`Session.update`), so no answer comes from a cache it should not. The machine's load
@@ -74,7 +79,7 @@ def _value_edit(text: str, index: int) -> str:
     if match is None:
         raise SystemExit("no `face_width NNmm` to edit")
     digit = match.end(1) - 1
-    new = str((int(text[digit]) + 1 + index) % 10)
+    new = str((int(text[digit]) + 1 + index % 9) % 10)   # never the file's own digit
     return text[:digit] + new + text[digit + 1:]
 
 

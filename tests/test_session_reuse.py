@@ -146,3 +146,22 @@ def test_the_content_key_leaves_out_spans_only() -> None:
     assert base != commented                      # the spans moved
     assert shape(base) == shape(commented)
     assert shape(base) != shape(shifted)
+
+
+def test_a_sequence_of_edits_ends_as_a_cold_analysis_of_the_last_text(tmp_path: Path) -> None:
+    """Value, comment and whitespace edits in turn, some back to texts seen before."""
+    path = tmp_path / "worm_reducer.gear"
+    text = (ROOT / "examples" / "worm_reducer.gear").read_text(encoding="utf-8")
+    assert "face_width = 30mm" in text and "teeth = 50" in text
+    session = Session()
+    edits = [text.replace("face_width = 30mm", "face_width = 32mm"),
+             text.replace("face_width = 30mm", "face_width = 32mm").replace("\n", "\n\n", 3),
+             text.replace("teeth = 50", "teeth = 51"),
+             _comment_edits(text.replace("teeth = 50", "teeth = 51")),
+             text]
+    for edited in edits:
+        session.update(path, edited)
+        result = session.analyze(path)
+    session.update(path, None)
+    path.write_text(edits[-1], encoding="utf-8")
+    _same_as_cold(result, path)
