@@ -250,8 +250,9 @@ class Session:
                 analysed = None
         if analysed is None:
             self.analyses_run += 1
-            analysed = analyze_model(model, chosen, kinematics=self._kinematics_of(sources),
-                                     hook=self._checks_of(sources))
+            pairs: dict = {}   # the model walks of this analysis, shared by its transplants
+            analysed = analyze_model(model, chosen, kinematics=self._kinematics_of(sources, pairs),
+                                     hook=self._checks_of(sources, pairs))
             if content is not None:
                 texts = {path: source.text for path, source in sources.items()}
                 self._contents.put(content, _Analysed(model, texts, analysed))
@@ -272,7 +273,7 @@ class Session:
             raise GearlangError(cached.diagnostics)
         return cached.tree
 
-    def _kinematics_of(self, sources: dict[str, SourceFile]):
+    def _kinematics_of(self, sources: dict[str, SourceFile], pairs: dict):
         """`analyze_train`, from the cache when a train of the same kinematic content (spans
         and KINEMATICS_IGNORE aside) was analysed: a face width or a requirement edited
         costs the other rooms' checks only. Only a wholly symbolic answer is kept."""
@@ -288,7 +289,7 @@ class Session:
             if cached is not None:
                 try:
                     return transplant(cached.result, cached.model, train, cached.texts,
-                                      sources, edited=True)
+                                      sources, edited=True, pairs=pairs)
                 except Unmappable:
                     pass
             analysis = analyze_train(train, budget)
@@ -300,7 +301,7 @@ class Session:
 
         return kinematics
 
-    def _checks_of(self, sources: dict[str, SourceFile]):
+    def _checks_of(self, sources: dict[str, SourceFile], pairs: dict):
         """Run a room's check (analysis.api.run_hooks), from the cache when it is in
         HOOK_IGNORE and a train equal in what it reads was checked: its (items, diagnostics)
         moved onto this train's spans."""
@@ -317,7 +318,7 @@ class Session:
             if cached is not None:
                 try:
                     return transplant(cached.result, cached.model, train, cached.texts,
-                                      sources, edited=True)
+                                      sources, edited=True, pairs=pairs)
                 except Unmappable:
                     pass
             found = function(train, analysis)

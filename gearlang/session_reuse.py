@@ -10,10 +10,13 @@ the new text gives; when a span cannot be carried exactly, `Unmappable` says to 
 
 from __future__ import annotations
 
+import bisect
 import copy
 import dataclasses
 import enum
 import fractions
+import functools
+import re
 import types
 from pathlib import PurePath
 from typing import Any, Callable
@@ -70,63 +73,59 @@ def _shape(obj: object, omit: frozenset[tuple[str, str]]) -> object:
     raise Unmappable(f"no content key for {type(obj).__name__}")
 
 
-def _kept(text: str) -> list[int]:
-    """The offsets of the characters the lexer keeps: every character outside comments
-    and whitespace (grammar/gearlang.lark: COMMENT, BLOCK_COMMENT, %ignore), strings whole."""
-    kept: list[int] = []
-    i, n = 0, len(text)
-    while i < n:
-        char = text[i]
-        if char in " \t\f\r\n":
-            i += 1
-        elif text.startswith("//", i):
-            end = text.find("\n", i)
-            i = n if end < 0 else end
-        elif text.startswith("/*", i):
-            end = text.find("*/", i + 2)
-            i = n if end < 0 else end + 2
-        elif char == '"':
-            kept.append(i)
-            i += 1
-            while i < n and text[i] not in '"\n':
-                if text[i] == "\\" and i + 1 < n:
-                    kept.append(i)
-                    i += 1
-                kept.append(i)
-                i += 1
-            if i < n and text[i] == '"':
-                kept.append(i)
-                i += 1
-        else:
-            kept.append(i)
-            i += 1
-    return kept
+# What the lexer skips (grammar/gearlang.lark: whitespace, COMMENT, BLOCK_COMMENT), and the
+# strings (STRING), matched first so that a `//` inside one is no comment: strings are kept.
+_SKIPPED = re.compile(r'"(?:[^"\\\n]|\\.)*"?|[ \t\f\r\n]+|//[^\n]*|/\*(?:.|\n)*?(?:\*/|\Z)')
 
 
+def _kept(text: str) -> tuple[list[int], list[int], str]:
+    """The stretches of `text` the lexer keeps: their starts, the index of each one's first
+    character in the kept text, and the kept text itself (every stretch joined)."""
+    starts: list[int] = []
+    ranks: list[int] = []
+    parts: list[str] = []
+    position = rank = 0
+    for match in _SKIPPED.finditer(text):
+        if match.group().startswith('"'):
+            continue
+        if match.start() > position:
+            starts.append(position)
+            ranks.append(rank)
+            parts.append(text[position:match.start()])
+            rank += match.start() - position
+        position = match.end()
+    if position < len(text):
+        starts.append(position)
+        ranks.append(rank)
+        parts.append(text[position:])
+    return starts, ranks, "".join(parts)
+
+
+@functools.lru_cache(maxsize=32)
 def offset_map(old: str, new: str, edited: bool = False) -> Callable[[int, bool], int]:
     """old offset -> new offset, for two texts whose kept characters (`_kept`) are the same
     sequence: a start goes to the same kept character, an end to just after the same one.
     `edited`: the texts may differ in one stretch too; offsets before it stay, those after
     it move by the change of length, and one inside it is `Unmappable`."""
-    old_kept, new_kept = _kept(old), _kept(new)
-    if len(old_kept) != len(new_kept) or any(old[a] != new[b] for a, b in zip(old_kept, new_kept)):
+    old_starts, old_ranks, old_kept = _kept(old)
+    new_starts, new_ranks, new_kept = _kept(new)
+    if old_kept != new_kept:
         if edited:
             return _around_edit(old, new)
         raise Unmappable("the texts differ outside comments and whitespace")
-    rank = {offset: k for k, offset in enumerate(old_kept)}
+    ends = [start + (old_ranks[i + 1] if i + 1 < len(old_ranks) else len(old_kept)) - old_ranks[i]
+            for i, start in enumerate(old_starts)]
+
+    def moved(offset: int) -> int:
+        i = bisect.bisect_right(old_starts, offset) - 1
+        if i < 0 or offset >= ends[i]:
+            raise Unmappable(f"offset {offset} is not on a kept character")
+        rank = old_ranks[i] + offset - old_starts[i]
+        j = bisect.bisect_right(new_ranks, rank) - 1
+        return new_starts[j] + rank - new_ranks[j]
 
     def move(offset: int, is_end: bool) -> int:
-        if is_end:
-            k = rank.get(offset - 1)
-            if k is None:
-                raise Unmappable(f"span end {offset} is not just after a kept character")
-            return new_kept[k] + 1
-        k = rank.get(offset)
-        if k is None:
-            if offset == len(old) and len(old_kept) == len(new_kept):
-                return len(new)
-            raise Unmappable(f"span start {offset} is not on a kept character")
-        return new_kept[k]
+        return moved(offset - 1) + 1 if is_end else moved(offset)
 
     return move
 
@@ -275,13 +274,15 @@ def _slots(cls: type) -> tuple[str, ...]:
 
 def transplant(result: Any, old_model: object, new_model: object,
                old_texts: dict[str, str], new_sources: dict[str, SourceFile],
-               edited: bool = False) -> Any:
+               edited: bool = False, pairs: dict | None = None) -> Any:
     """`result` (made from `old_model`) as made from `new_model`, equal to it in `shape`:
     spans of the files whose text changed moved by `offset_map` (`edited`: one stretch of
     each may differ, for a stage whose key leaves out what changed there), model parts
     swapped for the new model's. `old_texts`/`new_sources`: each loaded file's text then
     and source now. With `old_model is new_model` and no texts, a copy that shares the
-    model and every immutable part (a snapshot before later stages fill the lists in)."""
+    model and every immutable part (a snapshot before later stages fill the lists in).
+    `pairs`: where the walk of the two models is kept for the next transplant between them
+    (a dict of the caller's, for one analysis)."""
     moves: dict[str, Callable[[int, bool], int]] = {}
     for path, text in old_texts.items():
         source = new_sources.get(path)
@@ -289,7 +290,11 @@ def transplant(result: Any, old_model: object, new_model: object,
             raise Unmappable(f"{path} is no longer loaded")
         if source.text != text:
             moves[path] = offset_map(text, source.text, edited)
-    counterparts: dict[int, object] = {}
-    spans: dict[tuple[str, int, int], Span] = {}
-    _pair(old_model, new_model, counterparts, spans)
+    walked = None if pairs is None else pairs.get((id(old_model), id(new_model)))
+    if walked is None or walked[0] is not old_model or walked[1] is not new_model:
+        walked = (old_model, new_model, {}, {})   # the models held: their ids stay theirs
+        _pair(old_model, new_model, walked[2], walked[3])
+        if pairs is not None:
+            pairs[(id(old_model), id(new_model))] = walked
+    counterparts, spans = walked[2], walked[3]
     return _Mover(counterparts, spans, new_sources, moves)(result)

@@ -165,3 +165,19 @@ def test_a_sequence_of_edits_ends_as_a_cold_analysis_of_the_last_text(tmp_path: 
     session.update(path, None)
     path.write_text(edits[-1], encoding="utf-8")
     _same_as_cold(result, path)
+
+
+def test_the_pair_geometry_counts_an_expressions_operations_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """quantities.add decides exact-or-float by sympy.count_ops; the same radius met again
+    (a twin set, a re-analysis) is not counted again, and the count is sympy's."""
+    import sympy
+
+    from gearlang.analysis.geometry import quantities
+
+    calls: list[object] = []
+    real = sympy.count_ops
+    monkeypatch.setattr(sympy, "count_ops", lambda value: calls.append(value) or real(value))
+    quantities._operations.cache_clear()
+    radius = sympy.sqrt(3) * sympy.Rational(7, 2) + sympy.cos(sympy.pi / 9)
+    assert quantities._operations(radius) == real(radius) == quantities._operations(radius + 0)
+    assert calls == [radius]

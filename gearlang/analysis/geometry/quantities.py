@@ -4,6 +4,7 @@ the JSON contract (lengths in mm, angles in degrees; inches for IPS rows)."""
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -116,7 +117,7 @@ class PairGeometry:
             exact, flt = None, value
         elif isinstance(value, sympy.Float):
             exact, flt = None, float(value)
-        elif is_num(value) and (value.has(sympy.Float) or sympy.count_ops(value) > 30):
+        elif is_num(value) and (value.has(sympy.Float) or _operations(value) > 30):
             exact, flt = None, num(value)
         elif is_num(value):
             exact, flt = value, num(value)
@@ -194,3 +195,10 @@ class PairGeometry:
         for key, value in extra.items():
             out[key[5:]] = value
         return out
+
+
+@functools.lru_cache(maxsize=4096)
+def _operations(value: sympy.Basic) -> int:
+    """sympy.count_ops, once per expression: the same radii and angles come back in every
+    pair of a twin set and in every re-analysis of a session (a tenth of the pair geometry)."""
+    return int(sympy.count_ops(value))
