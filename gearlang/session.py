@@ -294,9 +294,11 @@ class Session:
                     pass
             analysis = analyze_train(train, budget)
             if key is not None and budget.numeric is None and not budget.fell_back:
-                # a copy before the other rooms fill its lists in
-                self._kinematics.put(key, _Analysed(train, texts, transplant(
-                    analysis, train, train, {}, {})))
+                try:   # a copy before the other rooms fill its lists in
+                    self._kinematics.put(key, _Analysed(train, texts, transplant(
+                        analysis, train, train, {}, {})))
+                except Unmappable:   # a part that cannot be copied: not kept, still right
+                    pass
             return analysis
 
         return kinematics
@@ -323,7 +325,11 @@ class Session:
                     pass
             found = function(train, analysis)
             if key is not None:
-                self._checks.put(key, _Analysed(train, texts, transplant(found, train, train, {}, {})))
+                try:
+                    self._checks.put(key, _Analysed(train, texts,
+                                                    transplant(found, train, train, {}, {})))
+                except Unmappable:   # a part that cannot be copied: not kept, still right
+                    pass
             return found
 
         return check

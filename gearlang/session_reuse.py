@@ -252,14 +252,20 @@ class _Mover:
             return out
         if isinstance(obj, tuple) or not (hasattr(obj, "__dict__") or _slots(cls)):
             raise Unmappable(f"cannot copy a {cls.__name__}")
-        out = object.__new__(cls)
+        try:
+            out = object.__new__(cls)
+        except TypeError as exc:   # a type made only by its own constructor (a lock, a pattern)
+            raise Unmappable(f"cannot copy a {cls.__name__}") from exc
         self.memo[id(obj)] = out
-        for name in _slots(cls):
-            if hasattr(obj, name):
-                object.__setattr__(out, name, self(getattr(obj, name)))
-        if hasattr(obj, "__dict__"):
-            for name, value in vars(obj).items():
-                object.__setattr__(out, name, self(value))
+        try:
+            for name in _slots(cls):
+                if hasattr(obj, name):
+                    object.__setattr__(out, name, self(getattr(obj, name)))
+            if hasattr(obj, "__dict__"):
+                for name, value in vars(obj).items():
+                    object.__setattr__(out, name, self(value))
+        except (AttributeError, TypeError) as exc:   # a read-only slot of a C type
+            raise Unmappable(f"cannot copy a {cls.__name__}") from exc
         return out
 
 

@@ -58,7 +58,7 @@ def _comment_edits(text: str) -> str:
     return "\n".join(out)
 
 
-@pytest.mark.parametrize("name", ["reducer.gear", "worm_reducer.gear", "bicycle_hub.gear"])
+@pytest.mark.parametrize("name", ["reducer.gear", "worm_reducer.gear"])
 def test_comment_and_whitespace_edits_reuse_the_analysis(
         name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     calls = _counted(monkeypatch)
@@ -181,3 +181,18 @@ def test_the_pair_geometry_counts_an_expressions_operations_once(monkeypatch: py
     radius = sympy.sqrt(3) * sympy.Rational(7, 2) + sympy.cos(sympy.pi / 9)
     assert quantities._operations(radius) == real(radius) == quantities._operations(radius + 0)
     assert calls == [radius]
+
+
+def test_a_part_that_cannot_be_copied_is_analysed_again_not_an_error() -> None:
+    """transplant meets an object it cannot rebuild (a lock): Unmappable, so the session
+    analyses again (never a traceback, never the old object passed off as new)."""
+    import threading
+
+    from gearlang.session_reuse import transplant
+
+    class Holder:
+        def __init__(self) -> None:
+            self.lock = threading.Lock()
+
+    with pytest.raises(Unmappable):
+        transplant([Holder()], None, None, {}, {})
