@@ -175,9 +175,9 @@ def _pair(old: object, new: object, into: dict[int, object],
             _pair(getattr(old, f.name), getattr(new, f.name), into, spans)
     elif isinstance(old, dict):
         into[id(old)] = new
-        if len(old) == len(new):    # type: ignore[arg-type]
-            for (_, a), (_, b) in zip(old.items(), new.items()):   # type: ignore[attr-defined]
-                _pair(a, b, into, spans)
+        for key, a in old.items():   # by key: a left-out field may add or drop one
+            if key in new:           # type: ignore[operator]
+                _pair(a, new[key], into, spans)   # type: ignore[index]
     elif isinstance(old, (list, tuple)):
         if isinstance(old, list):
             into[id(old)] = new

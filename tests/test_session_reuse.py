@@ -18,6 +18,7 @@ from gearlang.analysis import api
 from gearlang import Session
 from gearlang.report import report
 from gearlang.session_reuse import Unmappable, offset_map, shape
+from gearlang.source import SourceFile
 
 ROOT = Path(__file__).resolve().parent.parent
 FORMATS = ("json", "text")
@@ -196,3 +197,18 @@ def test_a_part_that_cannot_be_copied_is_analysed_again_not_an_error() -> None:
 
     with pytest.raises(Unmappable):
         transplant([Holder()], None, None, {}, {})
+
+
+def test_model_parts_pair_by_name_not_by_place() -> None:
+    """Two gears whose attribute spans differ in which attributes were written: each span
+    is paired with the same attribute's span in the new model, never with its neighbour's."""
+    from gearlang.session_reuse import _pair
+
+    old_text = "face_width 10mm teeth 20"
+    new_text = "teeth 20 module 2mm"
+    old_source, new_source = (SourceFile.from_text(t, "f.gear") for t in (old_text, new_text))
+    old = {"face_width": old_source.span(0, 15), "teeth": old_source.span(16, 24)}
+    new = {"teeth": new_source.span(0, 8), "module": new_source.span(9, 19)}
+    spans: dict = {}
+    _pair(old, new, {}, spans)
+    assert {k: v.text for k, v in spans.items()} == {("f.gear", 16, 24): "teeth 20"}
