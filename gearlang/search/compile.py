@@ -169,6 +169,7 @@ def compile_problem(train: Train, keep: int | None = None) -> Problem:
     symbols = set(space_symbols(space))
     atoms = [a if not (isinstance(a.expr, sympy.Basic) and a.expr.free_symbols - symbols)
              else Atom("boolean", sympy.true, source=a.source) for a in atoms]
+    atoms = [part for a in atoms for part in split_extremes(a)]
     atoms = [a for a in atoms if not always_holds(a, space)]
     atoms = [dataclasses.replace(a, whole=True) if a.kind == "margin" and exact_in_floats(a.expr, space)
              else a for a in atoms]
@@ -176,6 +177,25 @@ def compile_problem(train: Train, keep: int | None = None) -> Problem:
     objectives = [_objective(o, train, analysis) for o in (train.search.objectives if train.search else ())]
     keep = keep or (train.search.keep if train.search and train.search.keep else 20)
     return Problem(train.name, space, atoms, objectives, keep, open_requirements)
+
+
+def split_extremes(atom: Atom) -> list[Atom]:
+    """`r - k Max(u, v) >= 0` (k > 0) as `r - k u >= 0` and `r - k v >= 0`, and `r + k Min(u, v)`
+    alike: the same test, in atoms without Max (the tip clearance `2 a sin(pi/n) - 2
+    Max(r_a1, r_a2)`): a part that reads fewer parameters prunes at an earlier level, and
+    every part is a plain margin for the kernels."""
+    if atom.kind != "margin" or not isinstance(atom.expr, sympy.Add):
+        return [atom]
+    for term in atom.expr.args:
+        coefficient, rest = term.as_coeff_Mul()
+        if not coefficient.is_number or coefficient == 0:
+            continue
+        if (isinstance(rest, sympy.Max) and coefficient < 0) or (isinstance(rest, sympy.Min) and coefficient > 0):
+            others = atom.expr - term
+            return [part for u in rest.args
+                    for part in split_extremes(dataclasses.replace(
+                        atom, expr=others + coefficient * u, scale=atom.scale.xreplace({rest: u})))]
+    return [atom]
 
 
 def always_holds(atom: Atom, space: Space) -> bool:

@@ -19,9 +19,11 @@ import numpy as np
 import sympy
 
 from gearlang.analysis.constraints.assembly import decide
+from gearlang.search.bounds import Bound, find_bounds, interval
 from gearlang.search.compile import Atom, Problem
+from gearlang.search.integers import Test, whole_test, whole_value
 from gearlang.search.kernels import (SLACK, as_fraction, evaluate_gcd, exact_kernel, margin_sign_kernel,
-                                     numpy_kernel)
+                                     numpy_kernel, numpy_pair_kernel)
 
 SMALL_FRONT = 2000
 """Solutions of one chunk up to which a multi-objective chunk drops the hopelessly
@@ -61,14 +63,13 @@ class Kernels:
         symbols = problem.symbols
         position = {s: i for i, s in enumerate(symbols)}
         self.value: list[Any] = []
-        self.scale: list[Any] = []
+        self.cost: dict[int, int] = {}
         self.exact: list[Any] = []
         self.reads: list[list[int]] = []
         self.level: list[int] = []
         for atom in problem.atoms:
             if atom.kind == "boolean":
                 self.value.append(None)
-                self.scale.append(None)
                 self.exact.append(None)
                 self.reads.append([])
                 self.level.append(len(symbols))
@@ -78,12 +79,23 @@ class Kernels:
             own = [symbols[i] for i in reads]
             self.reads.append(reads)
             self.level.append(reads[-1] if reads else 0)
-            self.value.append(numpy_kernel(atom.expr, own))
-            self.scale.append(numpy_kernel(atom.scale, own) if atom.kind == "margin" else None)
+            if atom.kind == "margin" and not atom.whole:   # the margin and its scale at once
+                self.value.append(numpy_pair_kernel(atom.expr, atom.scale, own))
+            else:
+                self.value.append(numpy_kernel(atom.expr, own))
+            self.cost[len(self.value) - 1] = atom.cost + 1
             self.exact.append(margin_sign_kernel(atom.expr, symbols) if atom.kind == "margin"
                               else exact_kernel(atom.expr, symbols))
+        self.whole: list[Test | None] = [whole_test(atom, symbols) for atom in problem.atoms]
         self.objectives = [None if o.expr is None else exact_kernel(o.expr, symbols)
                            for o in problem.objectives]
+        self.whole_objectives = [None if o.expr is None else whole_value(o.expr, symbols)
+                                 for o in problem.objectives]
+        found = find_bounds(problem.atoms, self.level, problem.space)
+        self.bounds: dict[int, list[Bound]] = {}
+        for bound in found:
+            self.bounds.setdefault(bound.level, []).append(bound)
+        self.decided = {b.atom for b in found if b.decides}
 
 
 _KERNELS: dict[str, Kernels] = {}
@@ -124,32 +136,92 @@ def decide_exactly(problem: Problem, values: tuple[Fraction, ...]) -> bool:
     return all(_passes(a, e, values, problem.symbols) for a, e in zip(problem.atoms, k.exact))
 
 
-def _candidate(problem: Problem, k: Kernels, index: int, values: tuple[Fraction, ...]) -> Candidate:
-    objectives = tuple(None if f is None else f(*values) for f in k.objectives)
+def _candidate(problem: Problem, k: Kernels, index: int, values: tuple[Fraction, ...],
+               whole: tuple[int, ...] | None = None) -> Candidate:
+    objectives = tuple(None if f is None else (f(*values) if w is None or whole is None else w(whole))
+                       for f, w in zip(k.objectives, k.whole_objectives))
     key = tuple(Fraction(0) if v is None else (as_fraction(v) if o.sense == "minimize" else -as_fraction(v))
                 for v, o in zip(objectives, problem.objectives))
     return Candidate(index, values, objectives, key)
 
 
-def _prune(atom: Atom, value: Any, scale: Any, columns: list[np.ndarray], alive: int) -> np.ndarray | None:
+def _prune(atom: Atom, value: Any, columns: list[np.ndarray], alive: int) -> np.ndarray | None:
     """The float test of one atom over the alive candidates (True: keep for the exact test);
     None when every one passes."""
-    v = np.broadcast_to(value(*columns), (alive,))
     if atom.kind == "integer":
+        v = np.broadcast_to(value(*columns), (alive,))
         ok = np.isfinite(v) & (np.abs(v - np.rint(v)) <= SLACK * (1 + np.abs(v)))
     elif atom.whole:   # computed exactly in float64: the test itself, no slack
+        v = np.broadcast_to(value(*columns), (alive,))
         ok = v > 0 if atom.strict else v >= 0
     else:
-        s = np.broadcast_to(scale(*columns), (alive,))
+        v, s = value(*columns)
         ok = v >= -SLACK * (1 + np.abs(s))   # NaN (a zero divisor) compares False: pruned
-    return None if ok.all() else ok
+    return None if ok.all() else np.flatnonzero(ok)
+
+
+def _expand(axis: Any, bounds: list[Bound], digits: list[np.ndarray | None], floats: list[np.ndarray],
+            alive: int) -> tuple[list[np.ndarray | None], list[np.ndarray], int]:
+    """Each alive candidate times the new axis' values: all of them, or only the interval
+    its bounds leave (bounds.py), as a hand-written loop's range() would."""
+    size = axis.size
+    if not bounds or alive == 0:
+        own = np.tile(np.arange(size, dtype=np.int64), alive)
+        digits = [None if d is None else np.repeat(d, size) for d in digits]
+        floats = [np.repeat(f, size) for f in floats]
+        alive *= size
+    else:
+        first, last = interval(bounds, floats, alive, int(axis.domain.low), size)
+        np.maximum(first, 0, out=first)
+        np.minimum(last, size - 1, out=last)
+        counts = np.maximum(last - first + 1, 0)
+        total = int(counts.sum())
+        parent = np.repeat(np.arange(alive, dtype=np.int64), counts)
+        starts = np.cumsum(counts) - counts
+        own = np.arange(total, dtype=np.int64) - np.repeat(starts - first, counts)
+        digits = [None if d is None else d.take(parent) for d in digits]
+        floats = [f.take(parent) for f in floats]
+        alive = total
+    digits.append(None if axis.exact is None else own)
+    floats.append(axis.floats(own))
+    return digits, floats, alive
+
+
+SAMPLE = 256
+"""Rows of a level on which its atoms are tried first, to order them (when it has more
+than ORDER_FROM rows): the order changes only the time, never the survivors."""
+ORDER_FROM = 8 * SAMPLE
+
+
+def _most_selective_first(problem: Problem, k: Kernels, due: list[int], floats: list[np.ndarray],
+                          alive: int) -> list[int]:
+    """The level's atoms, least cost per rejected candidate first (cost / (1 - pass rate),
+    the pass rate measured on an evenly strided sample of the rows): a redundant atom
+    (which passes everything) goes last, a tolerance that passes one in a thousand first."""
+    if len(due) < 2 or alive < ORDER_FROM:
+        return due
+    rows = np.arange(0, alive, alive // SAMPLE)
+    sample = [f[rows] for f in floats]
+    key = {}
+    for i in due:
+        ok = _prune(problem.atoms[i], k.value[i], [sample[r] for r in k.reads[i]], rows.size)
+        rate = 1.0 if ok is None else ok.size / rows.size
+        key[i] = k.cost[i] / max(1.0 - rate, 1.0 / rows.size)
+    return sorted(due, key=lambda i: (key[i], i))
 
 
 def sweep(problem: Problem, start: int, stop: int) -> np.ndarray:
+    """The indices in [start, stop) that pass every float kernel (see _sweep); float
+    errors (a zero divisor, an overflow) only make a NaN or an inf, which prunes."""
+    with np.errstate(all="ignore"):
+        return _sweep(problem, start, stop)
+
+
+def _sweep(problem: Problem, start: int, stop: int) -> np.ndarray:
     """The indices in [start, stop) (whole units) that pass every float kernel: the first
-    `split` axes as a block, then one axis at a time, each atom at its deepest axis. A
-    range axis is carried as its float values only (its digit is value - low), a list
-    axis as its digits beside them."""
+    `split` axes as a block, then one axis at a time (over the interval its bounds leave),
+    each atom at its deepest axis. A range axis is carried as its float values only (its
+    digit is value - low), a list axis as its digits beside them."""
     k = kernels(problem)
     space = problem.space
     axes, split = space.axes, space.split
@@ -167,23 +239,23 @@ def sweep(problem: Problem, start: int, stop: int) -> np.ndarray:
     order = sorted(range(len(problem.atoms)), key=lambda i: k.level[i])
     cursor = 0
     for level in range(max(split, 1) - 1, len(axes)):
-        if level >= split:
-            size = axes[level].size
-            own = np.tile(np.arange(size, dtype=np.int64), alive)
-            digits = [None if d is None else np.repeat(d, size) for d in digits] + \
-                [None if axes[level].exact is None else own]
-            floats = [np.repeat(f, size) for f in floats] + [axes[level].floats(own)]
-            alive *= size
+        bounded = level >= split
+        if bounded:
+            digits, floats, alive = _expand(axes[level], k.bounds.get(level, []), digits, floats, alive)
+        due = []
         while cursor < len(order) and k.level[order[cursor]] <= level:
             i = order[cursor]
             cursor += 1
-            if k.value[i] is None or alive == 0:
-                continue
-            ok = _prune(problem.atoms[i], k.value[i], k.scale[i], [floats[r] for r in k.reads[i]], alive)
+            if k.value[i] is not None and not (bounded and k.level[i] == level and i in k.decided):
+                due.append(i)
+        for i in _most_selective_first(problem, k, due, floats, alive):
+            if alive == 0:
+                break
+            ok = _prune(problem.atoms[i], k.value[i], [floats[r] for r in k.reads[i]], alive)
             if ok is not None:
-                digits = [None if d is None else d[ok] for d in digits]
-                floats = [f[ok] for f in floats]
-                alive = int(np.count_nonzero(ok))
+                digits = [None if d is None else d.take(ok) for d in digits]
+                floats = [f.take(ok) for f in floats]
+                alive = ok.size
     if not axes:
         return np.zeros(0, dtype=np.int64)
     index = np.zeros(alive, dtype=np.int64)
@@ -199,10 +271,17 @@ def evaluate_chunk(problem: Problem, start: int, stop: int, keep_all: bool = Fal
     index = sweep(problem, start, stop)
     result.pruned = (stop - start) - int(index.size)
     symbols = problem.symbols
+    tests = list(zip(problem.atoms, k.exact, k.whole))
     for i in index.tolist():
         values = problem.space.values(int(i))
-        if all(_passes(a, e, values, symbols) for a, e in zip(problem.atoms, k.exact)):
-            result.solutions.append(_candidate(problem, k, int(i), values))
+        if all(v.denominator == 1 for v in values):
+            whole = tuple(v.numerator for v in values)
+            passed = all(_passes(a, e, values, symbols) if w is None else w(whole) for a, e, w in tests)
+        else:
+            whole = None
+            passed = all(_passes(a, e, values, symbols) for a, e, _ in tests)
+        if passed:
+            result.solutions.append(_candidate(problem, k, int(i), values, whole))
         else:
             result.rejected += 1
     result.found = len(result.solutions)

@@ -52,7 +52,7 @@ def _is_gcd(node: sympy.Basic) -> bool:
     return isinstance(node, AppliedUndef) and node.func.__name__ == "gcd"
 
 
-def _np_gcd(*values: np.ndarray) -> np.ndarray:
+def np_gcd(*values: np.ndarray) -> np.ndarray:
     out = np.rint(values[0]).astype(np.int64)
     for v in values[1:]:
         out = np.gcd(out, np.rint(v).astype(np.int64))
@@ -86,13 +86,26 @@ def is_rational(expr: sympy.Basic) -> bool:
 
 def numpy_kernel(expr: sympy.Expr, symbols: Sequence[sympy.Symbol]) -> Callable[..., np.ndarray]:
     """expr(*arrays) in float64, over whole chunks."""
-    function = sympy.lambdify(list(symbols), expr, modules=[{"gcd": _np_gcd}, "numpy"], cse=True)
+    function = sympy.lambdify(list(symbols), expr, modules=[{"gcd": np_gcd}, "numpy"], cse=True)
 
     def run(*arrays: np.ndarray) -> np.ndarray:
-        with np.errstate(all="ignore"):
-            out = function(*arrays)
-        out = np.asarray(out, dtype=float)
+        out = np.asarray(function(*arrays), dtype=float)   # the sweep ignores float errors
         return np.broadcast_to(out, np.shape(arrays[0])) if arrays else out
+    return run
+
+
+def numpy_pair_kernel(first: sympy.Expr, second: sympy.Expr,
+                      symbols: Sequence[sympy.Symbol]) -> Callable[..., tuple[np.ndarray, np.ndarray]]:
+    """(first, second)(*arrays) in float64 from one function, so that their common
+    subexpressions (a margin and its scale share the ratio) are computed once."""
+    function = sympy.lambdify(list(symbols), (first, second), modules=[{"gcd": np_gcd}, "numpy"], cse=True)
+    shape_of = (lambda arrays: np.shape(arrays[0])) if symbols else (lambda arrays: ())
+
+    def run(*arrays: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        a, b = function(*arrays)   # the sweep ignores float errors
+        shape = shape_of(arrays)
+        return (np.broadcast_to(np.asarray(a, dtype=float), shape),
+                np.broadcast_to(np.asarray(b, dtype=float), shape))
     return run
 
 

@@ -164,7 +164,7 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
     """Every chunk, merged; the best `problem.keep` verified by the full analysis."""
     started = time.perf_counter()
     result = SearchResult(problem.train, problem.space.size)
-    chunks = problem.space.chunks()
+    chunks = problem.space.chunks(share=client is not None or bool(workers or scheduler))
     kept: list[Candidate] = []
     best: list[Candidate | None] = [None]
     objectives = len(problem.objectives)

@@ -117,10 +117,13 @@ class Space:
             total *= a.size
         return total
 
-    def chunks(self) -> list[tuple[int, int]]:
-        """[start, stop) index ranges of whole units, about CHUNK candidates each."""
+    def chunks(self, share: bool = True) -> list[tuple[int, int]]:
+        """[start, stop) index ranges of whole units, about CHUNK candidates each, and at
+        least MIN_CHUNKS of them when `share` (work for several workers; in one process
+        fewer, larger chunks spend less on numpy's per-call cost)."""
         units = -(-self.size // self.unit)
-        step = max(1, min(CHUNK // self.unit, -(-units // MIN_CHUNKS))) * self.unit
+        most = max(1, CHUNK // self.unit)
+        step = max(1, min(most, -(-units // MIN_CHUNKS)) if share else most) * self.unit
         return [(s, min(s + step, self.size)) for s in range(0, self.size, step)]
 
     def strides(self) -> list[int]:
