@@ -13,7 +13,7 @@ One run does three problems:
   range-change sets, sun braked or locked, then a fixed 3.4:1 set), eight state ratios
   within 1 % each.
 
-    PYTHONPATH=. python benchmarks/search.py [--quick] [--no-cluster]
+    PYTHONPATH=. python benchmarks/search.py [--no-cluster] [--scaling-only] [--repeat N]
 
 Figures: the sweep (compiled kernels over every candidate, exact test of the survivors)
 apart from the one-off compile (the symbolic analysis) and the full analysis of the kept
@@ -215,18 +215,34 @@ def compiled(text: str):
     return train, problem, compile_s + kernel_s
 
 
-def gearlang_run(text: str, prepared=None, **kwargs):
+def gearlang_run(text: str, prepared=None, repeat: int = 1, **kwargs):
+    """The search `repeat` times (the same compiled problem): the best sweep wall and CPU
+    seconds (the machine is shared: the least disturbed run), the last run's result."""
     train, problem, compile_s = prepared or compiled(text)
-    start, cpu = time.perf_counter(), time.process_time()
-    sweep: list[float] = []
+    walls, cpus = [], []
+    for _ in range(repeat):
+        start, cpu = time.perf_counter(), time.process_time()
+        sweep: list[float] = []
 
-    def progress(done, total, best, problem):
-        if done == total:
-            sweep.append(time.perf_counter() - start)
-            CPU["sweep"] = time.process_time() - cpu
-    result = search(train, problem, keep_all=True, progress=progress, **kwargs)
-    sweep_s = sweep[0] if sweep else result.seconds
-    return result, problem, compile_s, sweep_s, result.seconds - sweep_s
+        def progress(done, total, best, problem):
+            if done == total:
+                sweep.append(time.perf_counter() - start)
+                cpus.append(time.process_time() - cpu)
+        result = search(train, problem, keep_all=True, progress=progress, **kwargs)
+        walls.append(sweep[0] if sweep else result.seconds)
+    CPU["sweep"] = min(cpus)
+    return result, problem, compile_s, min(walls), result.seconds - walls[-1]
+
+
+def best_of(repeat: int, function, *args):
+    """(value, best wall seconds); the best CPU seconds go to CPU[function name]."""
+    walls, cpus = [], []
+    for _ in range(repeat):
+        value, wall = timed(function, *args)
+        walls.append(wall)
+        cpus.append(CPU[function.__name__])
+    CPU[function.__name__] = min(cpus)
+    return value, min(walls)
 
 
 def values(result) -> set[tuple[int, ...]]:
@@ -239,39 +255,42 @@ def report(name: str, result, compile_s: float, sweep_s: float, verify_s: float)
           f"{len(result.designs)} designs {verify_s:.2f} s")
 
 
-def scaling() -> None:
-    """The split ring with counts <= 400 in-process, then on LocalClusters of 1 and 2 workers."""
+def scaling(repeat: int = 3) -> None:
+    """The split ring with counts <= 400 in-process, then on LocalClusters of 1 and 2 workers:
+    sweep wall (best of `repeat`), and the CPU seconds each worker spent in the chunks
+    (measured inside each task), whose split gives the speedup a core per worker would."""
     from distributed import Client
 
     from gearlang.search.run import local_cluster
 
-    sweeps = {}
-    big = SPLIT.replace("150", "400")   # 5.9e7 candidates: enough work per chunk to share
+    sweeps, busiest = {}, {}
+    big = SPLIT.replace("150", "400")   # 5.9e7 candidates
     prepared = compiled(big)
     prepared[1].keep = 1                # one full analysis per run: the sweep is measured here
-    local, _, _, local_s, _ = gearlang_run(big, prepared)
+    local, _, _, local_s, _ = gearlang_run(big, prepared, repeat=repeat)
     print(f"split ring, counts <= 400: {local.size:,} candidates, {local.found} solutions; "
-          f"in-process sweep {local_s:.2f} s ({local.size / local_s:,.0f} candidates/s, "
-          f"CPU {CPU['sweep']:.2f} s)")
+          f"in-process sweep {local_s:.3f} s ({local.size / local_s:,.0f} candidates/s, "
+          f"CPU {CPU['sweep']:.3f} s)")
     for workers in (1, 2):
         cluster = local_cluster(workers)     # gearlang search --workers N makes the same
         client = Client(cluster)
         gearlang_run(big, prepared, client=client)   # warm: each worker lambdifies once
-        r, _, _, sweep_s, _ = gearlang_run(big, prepared, client=client)
-        before = client.run(time.process_time)
-        again = gearlang_run(big, prepared, client=client)[3]
-        after = client.run(time.process_time)
-        cpu = [after[w] - before[w] for w in sorted(after)]
-        sweep_s = sweeps[workers] = min(sweep_s, again)
-        print(f"  LocalCluster {workers} worker(s): CPU seconds per worker in one run (sweep and "
-              f"Dask's own work): {', '.join(f'{c:.2f}' for c in cpu)}")
-        print(f"  LocalCluster {workers} worker(s): sweep {sweep_s:.2f} s (best of 2) "
+        runs = [gearlang_run(big, prepared, client=client) for _ in range(repeat)]
+        r = runs[-1][0]
+        sweep_s = sweeps[workers] = min(run[3] for run in runs)
+        split = [min(run[0].cpu.get(p, 0.0) for run in runs) for p in sorted(r.cpu)]
+        busiest[workers] = max(split)
+        print(f"  LocalCluster {workers} worker(s): chunk CPU seconds per worker (best of {repeat}): "
+              f"{', '.join(f'{c:.3f}' for c in split)}; tasks {len(prepared[1].space.chunks(workers))}")
+        print(f"  LocalCluster {workers} worker(s): sweep {sweep_s:.3f} s (best of {repeat}) "
               f"({r.size / sweep_s:,.0f} candidates/s); same designs: "
               f"{[d.params for d in r.designs] == [d.params for d in local.designs]}, "
               f"same solutions: {values(r) == values(local)}")
         client.close()
         cluster.close()
-    print(f"  1 -> 2 workers: {sweeps[1] / sweeps[2]:.2f}x")
+    print(f"  1 -> 2 workers: {sweeps[1] / sweeps[2]:.2f}x in wall time, "
+          f"{busiest[1] / busiest[2]:.2f}x by the busiest worker's chunk CPU")
+    print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
 
 
 def main() -> None:
@@ -279,16 +298,19 @@ def main() -> None:
     parser.add_argument("--no-cluster", action="store_true")
     parser.add_argument("--skip-ladder-loop", action="store_true")
     parser.add_argument("--scaling-only", action="store_true", help="only the 1 -> 2 worker runs")
+    parser.add_argument("--repeat", type=int, default=5,
+                        help="runs of each sweep and float loop (a third as many of the Fraction loops); "
+                             "the best is reported")
     args = parser.parse_args()
     print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
     print("cores:", os.cpu_count())
 
     if args.scaling_only:
-        return scaling()
-    result, problem, c_s, s_s, v_s = gearlang_run(SPLIT)
+        return scaling(args.repeat)
+    result, problem, c_s, s_s, v_s = gearlang_run(SPLIT, repeat=args.repeat)
     report("split ring, gearlang in-process", result, c_s, s_s, v_s)
-    frac, frac_s = timed(split_fraction)
-    flo, flo_s = timed(split_float)
+    frac, frac_s = best_of(max(1, args.repeat // 3), split_fraction)
+    flo, flo_s = best_of(args.repeat, split_float)
     n = result.size
     print(f"  Fraction loop {frac_s:.2f} s ({n / frac_s:,.0f} candidates/s); float loop {flo_s:.2f} s "
           f"({n / flo_s:,.0f} candidates/s)")
@@ -299,9 +321,9 @@ def main() -> None:
           f"{CPU['split_float'] / CPU['sweep']:.1f}x")
     print("  best:", [d.params for d in result.designs][:3])
     if not args.no_cluster:
-        scaling()
+        scaling(args.repeat)
 
-    result, problem, c_s, s_s, v_s = gearlang_run(CLOCK)
+    result, problem, c_s, s_s, v_s = gearlang_run(CLOCK, repeat=args.repeat)
     report("clock motion work", result, c_s, s_s, v_s)
     frac, frac_s = timed(clock_fraction)
     print(f"  Fraction loop {frac_s:.2f} s ({result.size / frac_s:,.0f} candidates/s); "
@@ -310,11 +332,11 @@ def main() -> None:
     print("  best:", [d.params for d in result.designs][:3])
 
     text = ladder_text()
-    result, problem, c_s, s_s, v_s = gearlang_run(text)
+    result, problem, c_s, s_s, v_s = gearlang_run(text, repeat=args.repeat)
     report("eight-speed ladder (4 sets)", result, c_s, s_s, v_s)
     targets = {n: F(f"{float(ladder_ratio(LADDER_SETS, s)):.4f}") for n, s in STATES.items()}
     if not args.skip_ladder_loop:
-        frac, frac_s = timed(ladder_fraction, targets)
+        frac, frac_s = best_of(max(1, args.repeat // 3), ladder_fraction, targets)
         print(f"  Fraction loop {frac_s:.2f} s ({result.size / frac_s:,.0f} candidates/s); "
               f"{frac_s / s_s:.1f}x; identical sets: {values(result) == frac} ({len(frac)} solutions); "
               f"CPU {CPU['sweep']:.3f} s vs {CPU['ladder_fraction']:.3f} s")

@@ -235,10 +235,10 @@ def test_states_lists_every_combination_with_mobility_one(capsys: pytest.Capture
 def test_ctrl_c_keeps_what_was_found() -> None:
     """An interrupt after the first chunk: the sweep stops, the designs found so far are
     verified and reported, and the result says it was interrupted."""
-    text = SIMPLE.replace("12..40", "12..1400").replace("keep 2", "keep 1")
+    text = SIMPLE.replace("12..40", "12..2000").replace("keep 2", "keep 1")
     train = compile_text(text).model.trains[0]
     problem = compile_problem(train)
-    chunks = problem.space.chunks(share=False)   # in one process: fewer, larger chunks
+    chunks = problem.space.chunks()   # in one process: CHUNK candidates each
     assert len(chunks) > 2
     calls = []
 

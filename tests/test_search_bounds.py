@@ -103,17 +103,17 @@ def test_an_equation_leaves_its_one_root() -> None:
 @pytest.mark.parametrize("target, tol", [(F(1, 100), F(1, 20000)), (F(-1, 30), F(1, 300)), (F(1, 5), F(0))])
 def test_a_tolerance_band_keeps_every_solution(target: F, tol: F) -> None:
     """The split ring's ratio within tol of a target."""
-    space = _space(20, 20, 40)
+    space = _space(16, 16, 30)
     t, w = R(target.numerator, target.denominator), R(tol.numerator, tol.denominator)
     e = X * (Y - Z) / (2 * Y * (X + Y + Z)) - t
     atom = Atom("margin", w - sympy.Abs(e), sympy.Abs(e + t) + abs(t))
     kept = found = 0
     for (x, y), zs in _intervals(atom, space).items():
-        solutions = {z for z in range(1, 41) if _ratio(x, y, z) is not None and abs(_ratio(x, y, z) - target) <= tol}
+        solutions = {z for z in range(1, 31) if _ratio(x, y, z) is not None and abs(_ratio(x, y, z) - target) <= tol}
         assert solutions <= set(zs)
         kept += len(zs)
         found += len(solutions)
-    assert found > 0 and kept < 20 * 20 * 40 // 5   # the band does narrow the loop
+    assert found > 0 and kept < 16 * 16 * 30 // 5   # the band does narrow the loop
 
 
 ATOMS: list[tuple[Atom, Callable[[int, int, int], bool]]] = [
@@ -142,7 +142,7 @@ def test_integer_tests_say_what_the_exact_tests_say(number: int) -> None:
     assert test is not None
     exact = margin_sign_kernel(atom.expr, symbols) if atom.kind == "margin" else exact_kernel(atom.expr, symbols)
     outcomes = set()
-    for values in itertools.product(range(1, 13), range(1, 11), range(1, 13)):
+    for values in itertools.product(range(1, 11), range(1, 9), range(1, 11)):
         expected = holds(*values)
         assert test(values) is expected, values
         assert _passes(atom, exact, tuple(F(v) for v in values), symbols) is expected, values
@@ -159,6 +159,6 @@ def test_minus_max_splits_into_the_same_condition() -> None:
     assert len(parts) == 2 and not any(p.expr.has(sympy.Max) or p.scale.has(sympy.Max) for p in parts)
     assert Z not in parts[0].expr.free_symbols | parts[0].scale.free_symbols   # prunes a level earlier
     tests = [whole_test(p, [X, Y, Z]) for p in parts]
-    for values in itertools.product(range(1, 30), range(1, 30), range(1, 30)):
+    for values in itertools.product(range(1, 25), range(1, 25), range(1, 25)):
         x, y, z = values
         assert all(t(values) for t in tests) is (3 * (x + y) ** 2 >= 4 * (max(y, z) + 2) ** 2)

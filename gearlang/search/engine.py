@@ -10,6 +10,8 @@ candidate decides what is reported.
 
 from __future__ import annotations
 
+import os
+import time
 import uuid
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -21,6 +23,7 @@ import sympy
 from gearlang.analysis.constraints.assembly import decide
 from gearlang.search.bounds import Bound, find_bounds, interval
 from gearlang.search.compile import Atom, Problem
+from gearlang.search.space import CHUNK
 from gearlang.search.integers import Test, whole_test, whole_value
 from gearlang.search.kernels import (SLACK, as_fraction, evaluate_gcd, exact_kernel, margin_sign_kernel,
                                      numpy_kernel, numpy_pair_kernel)
@@ -48,6 +51,8 @@ class ChunkResult:
     rejected: int = 0          # passed the kernels, failed the exact test
     found: int = 0             # exact solutions in the chunk
     solutions: list[Candidate] = field(default_factory=list)
+    cpu: float = 0.0           # CPU seconds of the chunk's sweep and exact tests
+    process: int = 0           # the process that ran it (a Dask worker's pid)
 
     @property
     def evaluated(self) -> int:
@@ -266,9 +271,12 @@ def _sweep(problem: Problem, start: int, stop: int) -> np.ndarray:
 
 def evaluate_chunk(problem: Problem, start: int, stop: int, keep_all: bool = False) -> ChunkResult:
     """Prune [start, stop) with the kernels (cheapest atom first), decide the rest exactly."""
+    cpu = time.process_time()
     k = kernels(problem)
-    result = ChunkResult(start, stop)
-    index = sweep(problem, start, stop)
+    result = ChunkResult(start, stop, process=os.getpid())
+    step = max(1, CHUNK // problem.space.unit) * problem.space.unit   # bounded memory
+    parts = [sweep(problem, s, min(s + step, stop)) for s in range(start, stop, step)]
+    index = parts[0] if len(parts) == 1 else np.concatenate(parts)
     result.pruned = (stop - start) - int(index.size)
     symbols = problem.symbols
     tests = list(zip(problem.atoms, k.exact, k.whole))
@@ -285,6 +293,7 @@ def evaluate_chunk(problem: Problem, start: int, stop: int, keep_all: bool = Fal
         else:
             result.rejected += 1
     result.found = len(result.solutions)
+    result.cpu = time.process_time() - cpu
     if not keep_all and any(o.expr is None for o in problem.objectives):
         keep_all = True  # objectives measured per candidate later: the chunk cannot rank
     if not keep_all:

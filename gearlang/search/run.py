@@ -4,8 +4,9 @@ the full analysis of every kept candidate (the only thing that decides what is r
 Schedulers: `workers=None` runs the chunks in this process, one after the other (a plain
 loop: Ctrl-C stops between chunks); `workers=N` starts a `distributed.LocalCluster` of N
 single-threaded worker processes; `scheduler="tcp://host:port"` uses an existing cluster.
-Chunks are fixed by the space (space.CHUNK), and the merge sorts by exact keys and then by
-index, so every scheduler reports the same designs.
+Chunks are runs of whole units (space.py: CHUNK candidates in one process, a few large
+tasks per Dask worker); the merge sorts by exact keys and then by index, so every
+scheduler and every chunking reports the same designs.
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ class SearchResult:
     seconds: float = 0.0
     workers: int = 1
     notes: list[str] = field(default_factory=list)
+    cpu: dict[int, float] = field(default_factory=dict)   # chunk CPU seconds by process id
 
 
 def bind(train: Train, problem: Problem, values: tuple[Fraction, ...]) -> Train:
@@ -164,7 +166,6 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
     """Every chunk, merged; the best `problem.keep` verified by the full analysis."""
     started = time.perf_counter()
     result = SearchResult(problem.train, problem.space.size)
-    chunks = problem.space.chunks(share=client is not None or bool(workers or scheduler))
     kept: list[Candidate] = []
     best: list[Candidate | None] = [None]
     objectives = len(problem.objectives)
@@ -174,6 +175,7 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
         result.pruned += chunk.pruned
         result.rejected += chunk.rejected
         result.found += chunk.found
+        result.cpu[chunk.process] = result.cpu.get(chunk.process, 0.0) + chunk.cpu
         kept.extend(chunk.solutions)
         if not keep_all and len(kept) > 4 * problem.keep + 1000:
             kept[:] = trim(kept, problem.keep, objectives)
@@ -200,10 +202,10 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
                 client = own = Client(local_cluster(workers or 1))
         if client is not None:
             result.workers = len(client.scheduler_info().get("workers", {})) or 1
-            _dask(problem, chunks, keep_all, take, client)
+            _dask(problem, problem.space.chunks(result.workers), keep_all, take, client)
         else:
             kernels(problem)   # compiled once, before the first chunk
-            _local(problem, chunks, keep_all, take)
+            _local(problem, problem.space.chunks(), keep_all, take)
     except KeyboardInterrupt:
         result.interrupted = True
         result.notes.append("interrupted: the designs below come from the candidates evaluated so far")

@@ -17,11 +17,13 @@ import sympy
 
 from gearlang.model import Domain, Param
 
-CHUNK = 1 << 21
+CHUNK = 1 << 22
 """Candidates per chunk at most: the unit of work (fixed by the space alone, so any
 scheduler gives the same chunks)."""
 MIN_CHUNKS = 16
-"""At least this many chunks when the units allow: work to share between workers."""
+"""At least this many units when the axes allow: work to share between workers."""
+TASKS_PER_WORKER = 4
+"""Tasks per Dask worker: a few, so that one slow worker does not hold the others up."""
 
 
 @dataclass(frozen=True)
@@ -117,13 +119,16 @@ class Space:
             total *= a.size
         return total
 
-    def chunks(self, share: bool = True) -> list[tuple[int, int]]:
-        """[start, stop) index ranges of whole units, about CHUNK candidates each, and at
-        least MIN_CHUNKS of them when `share` (work for several workers; in one process
-        fewer, larger chunks spend less on numpy's per-call cost)."""
+    def chunks(self, workers: int = 0) -> list[tuple[int, int]]:
+        """[start, stop) index ranges of whole units: in one process (`workers` 0) about
+        CHUNK candidates each; for a cluster TASKS_PER_WORKER per worker, each as large as
+        that makes it (a worker sweeps a task CHUNK candidates at a time), so Dask's cost
+        per task stays small beside the task's work."""
         units = -(-self.size // self.unit)
-        most = max(1, CHUNK // self.unit)
-        step = max(1, min(most, -(-units // MIN_CHUNKS)) if share else most) * self.unit
+        if workers:
+            step = -(-units // min(units, TASKS_PER_WORKER * workers)) * self.unit
+        else:
+            step = max(1, CHUNK // self.unit) * self.unit
         return [(s, min(s + step, self.size)) for s in range(0, self.size, step)]
 
     def strides(self) -> list[int]:
