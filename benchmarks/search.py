@@ -23,8 +23,10 @@ designs. `uptime` is printed first: the machine is shared.
 from __future__ import annotations
 
 import argparse
+import gc
 import math
 import os
+import statistics
 import subprocess
 import time
 from fractions import Fraction as F
@@ -216,11 +218,14 @@ def compiled(text: str):
 
 
 def gearlang_run(text: str, prepared=None, repeat: int = 1, **kwargs):
-    """The search `repeat` times (the same compiled problem): the best sweep wall and CPU
-    seconds (the machine is shared: the least disturbed run), the last run's result."""
+    """The search `repeat` times (the same compiled problem): the median sweep wall and CPU
+    seconds (the machine is shared), the last run's result."""
     train, problem, compile_s = prepared or compiled(text)
     walls, cpus = [], []
-    for _ in range(repeat):
+    keep = problem.keep
+    for run in range(repeat):
+        problem.keep = keep if run == repeat - 1 else 0   # the full analysis once, in the last run
+        gc.collect()
         start, cpu = time.perf_counter(), time.process_time()
         sweep: list[float] = []
 
@@ -230,19 +235,21 @@ def gearlang_run(text: str, prepared=None, repeat: int = 1, **kwargs):
                 cpus.append(time.process_time() - cpu)
         result = search(train, problem, keep_all=True, progress=progress, **kwargs)
         walls.append(sweep[0] if sweep else result.seconds)
-    CPU["sweep"] = min(cpus)
-    return result, problem, compile_s, min(walls), result.seconds - walls[-1]
+    problem.keep = keep
+    CPU["sweep"] = statistics.median(cpus)
+    return result, problem, compile_s, statistics.median(walls), result.seconds - walls[-1]
 
 
 def best_of(repeat: int, function, *args):
-    """(value, best wall seconds); the best CPU seconds go to CPU[function name]."""
+    """(value, median wall seconds); the median CPU seconds go to CPU[function name]."""
     walls, cpus = [], []
     for _ in range(repeat):
+        gc.collect()
         value, wall = timed(function, *args)
         walls.append(wall)
         cpus.append(CPU[function.__name__])
-    CPU[function.__name__] = min(cpus)
-    return value, min(walls)
+    CPU[function.__name__] = statistics.median(cpus)
+    return value, statistics.median(walls)
 
 
 def values(result) -> set[tuple[int, ...]]:
@@ -300,7 +307,7 @@ def main() -> None:
     parser.add_argument("--scaling-only", action="store_true", help="only the 1 -> 2 worker runs")
     parser.add_argument("--repeat", type=int, default=5,
                         help="runs of each sweep and float loop (a third as many of the Fraction loops); "
-                             "the best is reported")
+                             "the median is reported")
     args = parser.parse_args()
     print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
     print("cores:", os.cpu_count())
