@@ -195,6 +195,7 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
 
             if scheduler:
                 try:
+                    refused(scheduler)
                     client = own = Client(scheduler, timeout="10s")
                 except (OSError, TimeoutError, ValueError) as exc:
                     raise SchedulerUnreachable(scheduler, exc) from None
@@ -238,3 +239,27 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
                             + "; ".join(f"`{t}`" for t in problem.open_requirements))
     result.seconds = time.perf_counter() - started
     return result
+
+
+def refused(scheduler: str) -> None:
+    """Raise at once when nothing listens at a tcp:// address (a refused connection is
+    final; Dask would retry it for its whole 10 s timeout). Other schemes and hosts
+    that do not answer are left to Dask's own timeout."""
+    import socket
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(scheduler if "://" in scheduler else f"tcp://{scheduler}")
+    if parts.scheme != "tcp" or parts.hostname is None:
+        return
+    try:
+        port = parts.port or 8786
+    except ValueError:   # a port that is not a number: Dask's own diagnosis
+        return
+    try:
+        with socket.create_connection((parts.hostname, port), timeout=2.0):
+            pass
+    except ConnectionRefusedError:
+        raise
+    except OSError:   # unresolved or silent: Dask decides, within its timeout
+        return
+
