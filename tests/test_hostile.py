@@ -646,8 +646,8 @@ train reducer {
     body @C@ { gear @D@ (teeth = 48); gear @E@ (teeth = 16) }
     body @F@ { gear @G@ (teeth = 64) }
     revolute @A@ -> housing
-    revolute @C@ -> housing at 48mm
-    revolute @F@ -> housing at (108mm, 0mm)
+    revolute @C@ -> housing at 51mm
+    revolute @F@ -> housing at (111mm, 0mm)
     mesh @B@ -- @D@
     mesh @E@ -- @G@
     analyze { input @A@ output @F@ }

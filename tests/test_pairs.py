@@ -815,3 +815,35 @@ def test_non_parallel_axes_state_the_sign_convention_their_g_follows():
     assert "Bevel" not in sections["skew"] and "Crossed" not in sections["axle"]
     doc = (Path(__file__).resolve().parent.parent / "docs" / "language.md").read_text()
     assert "**Signs on non-parallel axes.**" in doc
+
+
+JAMMED_BY_THE_AXES = """train reducer {
+    module 1.5mm
+    face_width 10mm
+    ground housing
+    body s1 { gear g1 (teeth = 20) }
+    body s2 { gear g2 (teeth = 48) }
+    revolute s1 -> housing
+    revolute s2 -> housing at 48mm
+    mesh g1 -- g2
+    analyze { input s1 output s2 }
+}
+"""
+
+
+def test_axes_set_far_inside_the_reference_distance_jam_and_say_by_how_much():
+    """Axes 48 mm apart for 20 and 48 teeth of 1.5 mm (a = 51 mm, no shift): the pair jams.
+    It used to be shortened by k = (a - E)/m = 2 modules, the tips fell inside the base
+    circles and the geometry was dropped with a note. Expected from Eq. 1.13 by hand:
+    a' = acos(a cos 20deg / E), j_t = 2 E (inv a' - inv 20deg) = -1.4251 mm."""
+    from gearlang.frontend import compile_text
+    model = compile_text(JAMMED_BY_THE_AXES, "jam.gear").model
+    pairs, diags = analyze_pairs(model.trains[0], None)
+    jam = [d for d in diags if d.code == "center-distance-too-small"]
+    assert len(jam) == 1 and jam[0].span.line == 9
+    inv = lambda x: math.tan(x) - x
+    alpha, e = math.radians(20), 48.0
+    alpha_op = math.acos(51.0 * math.cos(alpha) / e)
+    expected = -2 * e * (inv(alpha_op) - inv(alpha))
+    assert f"{expected:.4g} mm tighter" in jam[0].message
+    assert not any("not computed" in n for p in pairs for n in p.notes)

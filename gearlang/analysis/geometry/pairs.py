@@ -161,9 +161,11 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
                  inv_.center_for_backlash(pair.mesh.backlash, zero_backlash, alpha_w, reference, t1.alpha_t,
                                           internal),
                  "mm", "Eq. 1.13")
-    # tip shortening keeps the basic rack's clearance (KHK; ISO 21771 k m_n)
+    # tip shortening keeps the basic rack's clearance (KHK; ISO 21771 k m_n); a centre set
+    # tighter than a_w jams (center-distance-too-small), so the tips are those made for a_w
     if not internal:
-        k = x_sum - (center - reference) / t1.module_n
+        design = zero_backlash if num(center) < num(zero_backlash) else center
+        k = x_sum - (design - reference) / t1.module_n
         if num(k) > 1e-12:
             t1 = _with_k(t1, k)
             t2 = _with_k(t2, k)
@@ -353,9 +355,6 @@ def analyze_pairs(train: Train, analysis: Any) -> tuple[list[PairGeometry], list
                                           if mesh.kind is MeshKind.INTERNAL else
                                           "the teeth are too thin to touch at any centre distance"),),
                 help=f"make {which} larger than {exc.least:.4f}"))
-        except (ValueError, ZeroDivisionError, TypeError) as exc:  # degenerate numbers
-            pair = PairGeometry(mesh, mesh.kind, mesh.a, mesh.b, "module")
-            pair.notes.append(f"geometry not computed: {exc}")
         if pair is None:
             continue
         pairs.append(pair)
