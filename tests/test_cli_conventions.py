@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import io
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -139,18 +140,23 @@ def test_analyze_several_files_heads_each_report_with_its_path(tmp_path: Path,
     bad = tmp_path / "bad.gear"
     bad.write_text(BAD_TEXT, encoding="utf-8")
     assert _run(["analyze", str(pair), str(PLANETARY), "--format", "md", "--color", "never"]) == 0
-    out = capsys.readouterr().out
-    assert out.index(str(pair)) < out.index(str(PLANETARY))
+    out = capsys.readouterr().out   # reports name files relative to the working folder
+    assert out.index(os.path.relpath(pair)) < out.index(os.path.relpath(PLANETARY))
     assert _run(["analyze", str(pair), str(bad), "--color", "never"]) == 1
     captured = capsys.readouterr()
-    assert str(pair) in captured.out and "error[mesh-module-mismatch]" in captured.err
+    assert os.path.relpath(pair) in captured.out and "error[mesh-module-mismatch]" in captured.err
     assert _run(["analyze", str(tmp_path), "--format", "json"]) == 1
     data = json.loads(capsys.readouterr().out)
-    assert [f["file"] for f in data["files"]] == [str(bad), str(pair)]
+    assert [f["file"] for f in data["files"]] == [os.path.relpath(bad), os.path.relpath(pair)]
     html = tmp_path / "both.html"
     assert _run(["analyze", str(pair), str(PLANETARY), "-o", str(html)]) == 0
     text = html.read_text(encoding="utf-8")
-    assert text.count("<!DOCTYPE html>") == 1 and str(pair) in text and str(PLANETARY) in text
+    assert text.count("<!DOCTYPE html>") == 1 and os.path.relpath(pair) in text and os.path.relpath(PLANETARY) in text
+    alone = 0   # the diagrams of both files are kept in the one document
+    for one in (pair, PLANETARY):
+        assert _run(["analyze", str(one), "-o", str(tmp_path / "one.html")]) == 0
+        alone += (tmp_path / "one.html").read_text(encoding="utf-8").count("<svg")
+    assert alone > 0 and text.count("<svg") == alone
 
 
 # ------------------------------------------------------------------ -V, did-you-mean, colour

@@ -28,8 +28,8 @@ from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, EXIT_
                                       spec_files, usage, use_colour)
 from gearlang.analysis.result import AnalysisResult
 from gearlang.diagnostics import Diagnostic, GearlangError, did_you_mean, error
-from gearlang.report.assemble import merge, nothing, renderer
-from gearlang.report.derivation import Derivation, Section
+from gearlang.report.assemble import merge, merge_labelled, nothing, renderer
+from gearlang.report.derivation import Derivation
 from gearlang.report.printing import report_path
 
 SUFFIXES = {".txt": "text", ".md": "md", ".tex": "latex", ".html": "html", ".htm": "html",
@@ -161,17 +161,8 @@ def merge_files(answers: list[Answer]) -> Derivation | None:
     documents = [(a.name, a.document) for a in answers if a.document is not None]
     if len(documents) <= 1:
         return documents[0][1] if documents else None
-    out = Derivation(f"gearlang analysis of {len(documents)} files")
-    for index, (name, document) in enumerate(documents):
-        out.symbols.update(document.symbols)
-        for section in document.sections:
-            if section.key == "conventions":
-                if index == 0:  # stated once, for the whole document
-                    out.sections.append(section)
-                continue
-            out.sections.append(Section(f"{name}: {section.title}", section.steps,
-                                        key=f"file{index + 1}-{section.key}"))
-    return out
+    return merge_labelled([(name, f"file{i + 1}", d) for i, (name, d) in enumerate(documents)],
+                          f"gearlang analysis of {len(documents)} files")
 
 
 def _render(answers: list[Answer], fmt: str, to_terminal: bool) -> str | None:

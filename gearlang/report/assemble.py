@@ -41,18 +41,25 @@ def merge(derivations: list[Derivation], title: str) -> Derivation:
     """Several trains' derivations as one document, each section titled with its train."""
     if len(derivations) == 1:
         return derivations[0]
+    names = [d.title.split("`")[1] if d.title.count("`") >= 2 else d.title for d in derivations]
+    return merge_labelled([(f"`{n}`", n, d) for n, d in zip(names, derivations)], title)
+
+
+def merge_labelled(parts: list[tuple[str, str, Derivation]], title: str) -> Derivation:
+    """One document of (heading label, section-key prefix, derivation) parts: the
+    conventions stated once, every other section headed by its part's label, the symbols
+    and figures of all parts kept."""
     out = Derivation(title)
-    for index, d in enumerate(derivations):
+    for index, (label, prefix, d) in enumerate(parts):
         out.symbols.update(d.symbols)
         out.figures.extend(d.figures)
-        name = d.title.split("`")[1] if d.title.count("`") >= 2 else d.title
         for section in d.sections:
             if section.key == "conventions":
                 if index == 0:  # stated once, for the whole document
                     out.sections.append(section)
                 continue
-            out.sections.append(Section(f"`{name}`: {section.title}", section.steps,
-                                        key=f"{name}-{section.key}"))
+            out.sections.append(Section(f"{label}: {section.title}", section.steps,
+                                        key=f"{prefix}-{section.key}"))
     return out
 
 
