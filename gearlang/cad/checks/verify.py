@@ -93,10 +93,55 @@ class MeshCheck:
 
 
 def check_mesh(a: TopoDS_Shape, b: TopoDS_Shape) -> MeshCheck:
-    common = BRepAlgoAPI_Common(a, b)
+    """The common's volume and the least distance, worked out on the parts of `a` and `b`
+    inside W, the overlap of their bounding boxes grown by a margin m: A ∩ B lies in W, and
+    when the parts are at most m apart their closest points do too (a point of A within d
+    of B lies in bbox(A) ∩ grow(bbox(B), d)), so both figures are those of the whole solids.
+    Boundaries apart with neither solid inside the other: disjoint, no boolean needed;
+    a solid volume in common: distance 0. Farther apart than m: the whole solids."""
+    window, margin = _window(a, b)
+    pa, pb = (a, b) if window is None else (_inside(a, window), _inside(b, window))
+    smaller = min(volume(a), volume(b))
+    apart = BRepExtrema_DistShapeShape(pa, pb)
+    distance = apart.Value()
+    if distance > DISJOINT and not apart.InnerSolution():
+        if window is not None and distance > margin:
+            distance = BRepExtrema_DistShapeShape(a, b).Value()
+        return MeshCheck(0.0, 0.0, distance)
+    common = BRepAlgoAPI_Common(pa, pb)
     common.SetRunParallel(False)
     common.Build()
     overlap = volume(common.Shape()) if common.IsDone() else float("nan")
-    smaller = min(volume(a), volume(b))
-    dist = BRepExtrema_DistShapeShape(a, b)
-    return MeshCheck(overlap, overlap / smaller, dist.Value())
+    return MeshCheck(overlap, overlap / smaller, 0.0 if overlap > 0 else distance)
+
+
+DISJOINT = 1e-6   # mm: boundaries this far apart do not touch
+
+
+def _window(a: TopoDS_Shape, b: TopoDS_Shape) -> tuple[TopoDS_Shape | None, float]:
+    """The box W of `check_mesh` (None when the boxes, grown by m, do not meet) and m:
+    2 % of the larger box's diagonal, far above any backlash a check compares."""
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox
+
+    boxes = []
+    for shape in (a, b):
+        box = Bnd_Box()
+        BRepBndLib.Add_s(shape, box)
+        lo, hi = box.CornerMin(), box.CornerMax()
+        boxes.append((lo.X(), lo.Y(), lo.Z(), hi.X(), hi.Y(), hi.Z()))
+    margin = 0.02 * max(math.dist(q[:3], q[3:]) for q in boxes)
+    low = [max(boxes[0][i], boxes[1][i]) - margin for i in range(3)]
+    high = [min(boxes[0][i + 3], boxes[1][i + 3]) + margin for i in range(3)]
+    if any(h <= lo for lo, h in zip(low, high)):
+        return None, margin
+    return BRepPrimAPI_MakeBox(gp_Pnt(*low), gp_Pnt(*high)).Shape(), margin
+
+
+def _inside(shape: TopoDS_Shape, window: TopoDS_Shape) -> TopoDS_Shape:
+    """The part of `shape` in `window`; the whole shape if OCCT cannot cut it."""
+    cut = BRepAlgoAPI_Common(shape, window)
+    cut.SetRunParallel(False)
+    cut.Build()
+    return cut.Shape() if cut.IsDone() else shape
