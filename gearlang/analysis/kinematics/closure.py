@@ -30,12 +30,14 @@ from __future__ import annotations
 
 from collections import defaultdict, deque
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Iterable, Mapping
 
 import sympy
 
 from gearlang.analysis.kinematics.angles import angle_symbol, stage_g
-from gearlang.analysis.kinematics.coefficients import Arena
+from gearlang.analysis.kinematics.coefficients import (Arena, Atom, as_sympy, is_number, linear,
+                                                      to_atom)
 from gearlang.analysis.deadline import check as check_deadline
 from gearlang.analysis.kinematics.graph import MechanismGraph, MeshEdge
 from gearlang.analysis.result import KinematicsError, Relation, speed_symbol
@@ -43,7 +45,7 @@ from gearlang.model import GearKind, Hand, MeshKind, ShiftKind
 from gearlang.exact import as_expr
 
 Expr = sympy.Expr
-Form = dict  # sympy.Symbol -> coefficient: a linear form in the free speeds
+Form = dict  # sympy.Symbol -> coefficient (an Atom of the arena): a linear form in the free speeds
 
 
 def tidy(expr: Expr, limit: int = 12) -> Expr:
@@ -65,36 +67,60 @@ def pitch_radius(gear) -> Expr:
 def mesh_row(edge: MeshEdge, ground: str, bevel_sign: int = -1) -> dict[str, Expr]:
     """The coefficients of one mesh's closure equation sum(coef * w_body) = 0."""
     a, b, c = edge.a, edge.b, edge.carrier
-    row: dict[str, Expr] = defaultdict(lambda: sympy.Integer(0))
     if edge.kind is MeshKind.RACK:
         rack_first = edge.gear_a.kind is GearKind.RACK
         gear, rack, pinion = (edge.gear_b, a, b) if rack_first else (edge.gear_a, b, a)
         r = pitch_radius(gear)
-        row[rack] += 1
-        row[pinion] += -r
-        row[c] += r
+        terms = [(rack, sympy.Integer(1)), (pinion, -r), (c, r)]
     else:
         tr = edge.mesh.transmission
         if tr is not None:  # noncircular: g_s at a's angle in the carrier (angles.py, §1.15)
             g = stage_g(tr, edge.kind, angle_symbol(a, c, ground))
-            row[b] += 1
-            row[a] += -g
-            row[c] += g - 1
+            terms = [(b, sympy.Integer(1)), (a, -g), (c, g - 1)]
         else:
             na, nb = edge.gear_a.teeth, edge.gear_b.teeth
-            if edge.kind is MeshKind.INTERNAL:
-                s = -1
-            elif edge.kind is MeshKind.BEVEL:
-                s = -bevel_sign
-            elif edge.kind is MeshKind.WORM:   # g = +z1/z2 for a right hand (geometry/worm.py)
-                worm = edge.gear_a if edge.gear_a.kind is GearKind.WORM else edge.gear_b
-                s = -1 if worm.hand is Hand.RIGHT else 1
-            else:
-                s = 1
-            row[a] += na
-            row[b] += s * nb
-            row[c] += -(na + s * nb)
-    row.pop(ground, None)
+            s = _sign(edge, bevel_sign)
+            snb = s * nb
+            terms = [(a, na), (b, snb)]
+            if c != ground:   # the carrier's term, written only when it is not the ground
+                terms.append((c, -(na + snb)))
+    row: dict[str, Expr] = {}
+    for body, coef in terms:
+        if body == ground:
+            continue
+        row[body] = row[body] + coef if body in row else as_expr(coef)
+    return {k: v for k, v in row.items() if v != 0}
+
+
+def _sign(edge: MeshEdge, bevel_sign: int) -> int:
+    """+1 when N_b enters the Willis equation as N_a does (external), -1 when opposite."""
+    if edge.kind is MeshKind.INTERNAL:
+        return -1
+    if edge.kind is MeshKind.BEVEL:
+        return -bevel_sign
+    if edge.kind is MeshKind.WORM:   # g = +z1/z2 for a right hand (geometry/worm.py)
+        worm = edge.gear_a if edge.gear_a.kind is GearKind.WORM else edge.gear_b
+        return -1 if worm.hand is Hand.RIGHT else 1
+    return 1
+
+
+def linear_row(edge: MeshEdge, ground: str, bevel_sign: int = -1) -> dict[str, Atom] | None:
+    """mesh_row's coefficients as atoms without sympy (Linears of the tooth counts), when
+    the mesh is toothed and both counts are params or integers; None otherwise."""
+    if edge.kind is MeshKind.RACK or edge.mesh.transmission is not None:
+        return None
+    na, nb = edge.gear_a.teeth, edge.gear_b.teeth
+    if not all(isinstance(t, sympy.Symbol) or (isinstance(t, sympy.Basic) and t.is_Integer)
+               for t in (na, nb)):
+        return None
+    s = _sign(edge, bevel_sign)
+    terms = [(edge.a, linear([(1, na)])), (edge.b, linear([(s, nb)]))]
+    if edge.carrier != ground:
+        terms.append((edge.carrier, linear([(-1, na), (-s, nb)])))
+    row: dict[str, Atom] = {}
+    for body, coef in terms:
+        if body != ground:
+            row[body] = linear([(1, row[body]), (1, coef)]) if body in row else coef
     return {k: v for k, v in row.items() if v != 0}
 
 
@@ -125,12 +151,20 @@ class Solution:
     def mobility(self) -> int:
         return len(self.free)
 
-    def form(self, body: str) -> Form:
-        """The body's speed as {free speed: coefficient}, coefficients resolved and tidied."""
+    def form(self, body: str, cancelled: bool = True) -> Form:
+        """The body's speed as {free speed: coefficient}, coefficients resolved as sympy and,
+        unless `cancelled` is False, tidied (cancel() when they have at most 12 params)."""
         check_deadline()
+        if not cancelled:
+            return {s: self.arena.resolve(c) for s, c in self.forms[body].items()}
         return {s: tidy(self.arena.resolve(c)) for s, c in self.forms[body].items()}
 
-    def speed(self, body: str) -> Expr:
+    def speed(self, body: str, cancelled: bool = True) -> Expr:
+        """The body's speed; `cancelled=False` leaves each coefficient the exact product the
+        elimination built (one flat product with its free speed), for large trains."""
+        if not cancelled:
+            check_deadline()
+            return sympy.Add(*[self.arena.resolve(c, times=s) for s, c in self.forms[body].items()])
         return sympy.Add(*[c * s for s, c in self.form(body).items()])
 
 
@@ -141,8 +175,11 @@ class Closure:
         self.graph = graph
         self.subs = dict(subs or {})
         self.ground = graph.ground
-        self.rows: list[dict[str, Expr]] = []
-        self.relations: list[Relation] = []
+        self._rows: list[dict[str, Expr] | None] = []
+        self._atoms: list[dict[str, Atom]] = []
+        """The rows as atoms for the arena (coefficients.py): rationals as Fractions,
+        tooth counts as Linears; a row's sympy form is built only when asked (`rows`)."""
+        self._edges: list[MeshEdge] = []
         self.angles: dict[sympy.Symbol, tuple[str, str]] = {}
         """The angle symbols of noncircular drivers -> (body, carrier) (angles.py)."""
         seen_bevel: dict[str, int] = defaultdict(int)
@@ -155,13 +192,30 @@ class Closure:
                                if graph.parent.get(x, ("",))[0] == edge.carrier), edge.b)
                 sign = -1 if seen_bevel[pinion] == 0 else 1
                 seen_bevel[pinion] += 1
-            row = mesh_row(edge, self.ground, sign)
             if edge.mesh.transmission is not None:
                 self.angles[angle_symbol(edge.a, edge.carrier, self.ground)] = (edge.a, edge.carrier)
-            if self.subs:
-                row = {k: as_expr(v).subs(self.subs) for k, v in row.items()}
-            self.rows.append(row)
-            self.relations.append(self._relation(edge, row))
+            atoms = None if self.subs else linear_row(edge, self.ground, sign)
+            if atoms is None:
+                row = mesh_row(edge, self.ground, sign)
+                if self.subs:
+                    row = {k: as_expr(v).subs(self.subs) for k, v in row.items()}
+                atoms = {k: to_atom(v) for k, v in row.items()}
+                self._rows.append(row)
+            else:
+                self._rows.append(None)
+            self._atoms.append(atoms)
+            self._edges.append(edge)
+
+    @cached_property
+    def rows(self) -> list[dict[str, Expr]]:
+        """Each mesh's coefficients sum(coef * w_body) = 0 as sympy (mesh_row's)."""
+        return [row if row is not None else {k: as_sympy(v) for k, v in atoms.items()}
+                for row, atoms in zip(self._rows, self._atoms)]
+
+    @cached_property
+    def relations(self) -> list[Relation]:
+        """One Relation per row, for the report; built on first use, not by the elimination."""
+        return [self._relation(edge, row) for edge, row in zip(self._edges, self.rows)]
 
     def _relation(self, edge: MeshEdge, row: dict[str, Expr]) -> Relation:
         expr = sympy.Add(*[coef * speed_symbol(body) for body, coef in row.items()])
@@ -229,15 +283,20 @@ class Closure:
         for b in self.graph.bodies:
             self._members[cls[b]].append(b)
         self._main = set(self.graph.ground_jointed())
-        rows: list[dict[str, Expr]] = []
+        rows: list[dict[str, Atom]] = []
         eqs_of: dict[str, list[int]] = defaultdict(list)
-        for row in self.rows:
-            merged: dict[str, Expr] = {}
-            for body, coef in row.items():
+        for i, atoms in enumerate(self._atoms):
+            merged: dict[str, Atom] = {}
+            for body, coef in atoms.items():
                 k = cls[body]
-                if k != ground:
-                    merged[k] = merged.get(k, 0) + coef
-            merged = {k: v for k, v in merged.items() if v != 0}
+                if k == ground:
+                    continue
+                if k in merged:   # two bodies of one class in a row: add in sympy, as written
+                    row = self.rows[i]
+                    merged[k] = to_atom(sympy.Add(*[row[b] for b in row if cls[b] == k]))
+                else:
+                    merged[k] = coef
+            merged = {k: v for k, v in merged.items() if not (is_number(v) and v == 0)}
             for k in merged:
                 eqs_of[k].append(len(rows))
             rows.append(merged)
@@ -252,20 +311,20 @@ class Closure:
         solution = Solution({}, [], free_body, input_syms)
         arena = solution.arena
 
-        def combine(terms: list[tuple[Expr, Form]]) -> Form:
+        def combine(terms: list[tuple[Atom, Form]]) -> Form:
             """sum(scalar * form), each new coefficient an atom of the arena."""
-            acc: dict[sympy.Symbol, list[Expr]] = {}
+            acc: dict[sympy.Symbol, list[Atom]] = {}
             for scalar, form in terms:
-                if scalar == 0:
+                if is_number(scalar) and scalar == 0:
                     continue
                 for sym, c in form.items():
-                    acc.setdefault(sym, []).append(scalar * c)
+                    acc.setdefault(sym, []).append(arena.mul(scalar, c))
             out: Form = {}
             for sym, parts in acc.items():
-                total = sympy.Add(*parts) if len(parts) > 1 else parts[0]
-                if len(parts) > 1 and arena.is_zero(total):
+                total = arena.add(parts) if len(parts) > 1 else parts[0]
+                if len(parts) > 1 and is_number(total) and total == 0:
                     continue
-                out[sym] = arena.atom(total)
+                out[sym] = total
             return out
 
         def assign(k: str, form: Form) -> None:
@@ -282,7 +341,7 @@ class Closure:
             free_body[sym] = body
             if is_input:
                 input_syms.append(sym)
-            assign(k, {sym: sympy.Integer(1)})
+            assign(k, {sym: 1})
 
         main = self.graph.ground_jointed()
         rank = {b: i for i, b in enumerate(main)}
@@ -313,8 +372,9 @@ class Closure:
                 done[e] = True
                 if len(unknown) == 1:
                     x = unknown[0]
-                    scale = -1 / row[x]
-                    assign(x, combine([(scale * c, value[k]) for k, c in row.items() if k != x]))
+                    scale = arena.scale(-1, arena.inverse(row[x]))
+                    assign(x, combine([(arena.mul(scale, c), value[k])
+                                       for k, c in row.items() if k != x]))
                 else:
                     self._residual(e, combine([(c, value[k]) for k, c in row.items()]), value, uses,
                                    free, input_syms, solution, combine)
@@ -355,8 +415,9 @@ class Closure:
             candidates = [s for s in reversed(order) if s in residual]
             solution.dependent_inputs.append(solution.free_body[candidates[0]])
         p = candidates[0]
-        scale = -1 / residual[p]
-        form_p = {s: solution.arena.atom(scale * c) for s, c in residual.items() if s != p}
+        arena = solution.arena
+        scale = arena.scale(-1, arena.inverse(residual[p]))
+        form_p = {s: arena.mul(scale, c) for s, c in residual.items() if s != p}
         for k in list(uses[p]):
             old = value[k]
             coef = old[p]

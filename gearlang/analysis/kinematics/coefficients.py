@@ -1,134 +1,433 @@
-"""Coefficients of the elimination as small atoms, with exact zero tests by probing.
+"""Coefficients of the elimination as a small exact algebra, with zero tests by probing.
 
-The Willis closure (kinematics.py) multiplies local ratios stage after stage; keeping each
-compound coefficient as a definition symbol keeps every step small, and a modular probe
-(Schwartz-Zippel) decides zero without expanding anything.
+The Willis closure (closure.py) multiplies local ratios stage after stage (Eq. 1.17, 1.23).
+Building each compound coefficient in sympy costs O(n) per step at stage n (sympy sorts a
+Mul's factors), so n stages would cost O(n^2). Here a coefficient is an atom: a number
+(int or Fraction), a param, a `Linear` (c0 + sum c_i N_i, a row's `-(N_s + N_p)`), another
+coefficient of a row as sympy wrote it (a pitch radius, a g(v)), or a `Coef` node, a
+product c * prod(f_i ** e_i) or a sum of atoms that refers to earlier atoms without
+copying them. Every node carries its value modulo a large prime at random values of the
+params (Schwartz-Zippel), so zero tests cost no sympy; `resolve` builds sympy once, at
+the end: a chain of products becomes one flat product, a sum of multiples of params one
+Linear, any other sum its terms' common factors times the sum of the rest.
 """
 
 from __future__ import annotations
 
+import heapq
 import random
+from fractions import Fraction
+from typing import Union
 
 import sympy
 
 Expr = sympy.Expr
 
-
 PRIME = 2**61 - 1   # probes are evaluated modulo this prime (Schwartz-Zippel over GF(p))
+SMALL = 4           # a product of at most this many leaves is inlined into a product of it
+
+
+class Coef:
+    """A compound coefficient: `coeff * prod(f ** e for f, e in factors)`, or, when `terms`
+    is not None, the sum of `terms`. Hashed by identity: each node is made once."""
+
+    __slots__ = ("index", "coeff", "factors", "terms", "probe", "leafy")
+
+    def __init__(self, index: int, coeff: Fraction | int, factors: tuple, terms: tuple | None,
+                 probe: int | None):
+        self.index, self.coeff, self.factors, self.terms, self.probe = (
+            index, coeff, factors, terms, probe)
+        leafy = terms is None and len(factors) <= SMALL
+        if leafy:
+            for f, _ in factors:
+                if type(f) is Coef:
+                    leafy = False
+                    break
+        self.leafy = leafy
+        """A small product of leaves only: opened by the products made of it."""
+
+    def __repr__(self) -> str:
+        return f"_k{self.index}"
+
+
+class Linear:
+    """c0 + sum(c_i * N_i): params with rational coefficients, outside sympy until printed.
+
+    A row's coefficient -(N_s + N_p) and the sums of such the elimination makes (N_s + N_r
+    for a held ring) stay dicts of Fractions; `expr` builds sympy's canonical Add once.
+    Equal by content, so that equal sums meet in a factor table."""
+
+    __slots__ = ("terms", "constant", "_key", "_hash", "_expr")
+
+    def __init__(self, terms: dict, constant: Fraction | int = 0):
+        self.terms, self.constant = terms, constant
+        self._key = (frozenset(terms.items()), constant)
+        self._hash = hash(self._key)
+        self._expr: Expr | None = None
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Linear) and self._key == other._key
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __repr__(self) -> str:
+        return str(self.expr)
+
+    @property
+    def expr(self) -> Expr:
+        if self._expr is None:
+            self._expr = sympy.Add(*[_sympy_number(c) * x for x, c in self.terms.items()],
+                                   _sympy_number(self.constant))
+        return self._expr
+
+
+def linear(pairs: list[tuple[Fraction | int, object]]) -> object:
+    """sum(q * x) over numbers, symbols and Linears, as the simplest atom: a number, a
+    symbol (coefficient 1, no constant) or a Linear; None if some x is none of these."""
+    terms: dict = {}
+    constant: Fraction | int = 0
+    for q, x in pairs:
+        if isinstance(x, (int, Fraction)):
+            constant += q * x
+        elif isinstance(x, Linear):
+            constant += q * x.constant
+            for sym, c in x.terms.items():
+                terms[sym] = terms.get(sym, 0) + q * c
+        elif isinstance(x, sympy.Symbol):
+            terms[x] = terms.get(x, 0) + q
+        elif isinstance(x, sympy.Basic) and x.is_Rational:
+            constant += q * to_atom(x)
+        else:
+            return None
+    terms = {sym: c for sym, c in terms.items() if c != 0}
+    if not terms:
+        return constant
+    if constant == 0 and len(terms) == 1:
+        (sym, c), = terms.items()
+        if c == 1:
+            return sym
+    return Linear(terms, constant)
+
+
+def as_sympy(x: object) -> Expr:
+    """An atom that is not a node as sympy: numbers, Linears, sympy itself."""
+    if isinstance(x, (int, Fraction)):
+        return _sympy_number(x)
+    if isinstance(x, Linear):
+        return x.expr
+    return x
+
+
+Atom = Union[int, Fraction, Expr, Linear, Coef]
+Table = dict  # base (sympy) -> integer exponent
+
+
+def is_number(x: Atom) -> bool:
+    """An int or a Fraction (by type: an isinstance against Fraction's ABC costs more)."""
+    return type(x) is int or type(x) is Fraction
+
+
+def to_atom(expr: Expr) -> Atom:
+    """A row's sympy coefficient as an atom: rationals become Fractions, the rest stays."""
+    if isinstance(expr, (int, Fraction)):
+        return expr
+    if expr.is_Rational:
+        return int(expr.p) if expr.q == 1 else Fraction(int(expr.p), int(expr.q))
+    return expr
+
+
+def _sympy_number(q: Atom) -> Expr:
+    if isinstance(q, int):
+        return sympy.Integer(q)
+    return sympy.Rational(q.numerator, q.denominator)
 
 
 class Arena:
-    """Coefficients as small atoms: every compound coefficient becomes a definition symbol.
+    """Builds coefficient nodes, decides zero by probing and rebuilds sympy at the end.
 
-    Stage after stage a speed's coefficient is a product of local ratios; building that
-    product at each step costs O(n) (sympy sorts a Mul's factors), so n stages cost O(n^2).
-    Here each new coefficient is a fresh symbol `_k<j>` defined in terms of earlier ones and
-    the params, so every step is small; `resolve` rebuilds an expression at the end, keeping
-    products as factor tables so a chain of n stages is assembled once.
-    Zero tests evaluate the coefficient modulo a large prime at random values of the params
-    (a nonzero value proves nonzero; a zero is zero generically: Schwartz-Zippel), falling
-    back to `simplify` when the coefficient is not rational (a noncircular g(v)).
+    A probe that is not a rational function of the params (a noncircular g(v)) is None;
+    zero tests then fall back to `simplify` of the resolved expression.
     """
 
     def __init__(self, seed: int = 20261213):
-        self.defs: dict[sympy.Symbol, Expr] = {}
         self.count = 0
-        self.index: dict[sympy.Symbol, int] = {}
-        self.probe: dict[sympy.Symbol, int | None] = {}
-        self.resolved: dict[sympy.Symbol, Expr] = {}
-        self.factors: dict[sympy.Symbol, tuple[Expr, dict[Expr, int | Expr]]] = {}
+        self._leaf_probe: dict[Expr, int | None] = {}
+        self._inverse: dict[int, int] = {}                  # probe -> its inverse mod PRIME
         self._random = random.Random(seed)
+        self._sum_expr: dict[Coef, Expr] = {}                # a sum below a product, resolved
+        self._ready: set[Coef] = set()                       # every sum below it resolved
+        self._resolved: dict[tuple[Coef, Expr | None], Expr] = {}
 
-    def atom(self, expr: Expr) -> Expr:
-        """`expr` itself if it is a number or a symbol, else a new definition symbol."""
-        if expr.is_Rational or expr.is_Symbol:
-            return expr
-        k = sympy.Dummy(f"k{self.count}")
-        self.index[k] = self.count
-        self.count += 1
-        self.defs[k] = expr
-        self.probe[k] = self.value(expr)
-        return k
+    # ------------------------------------------------------------ probes
+    def value(self, x: Atom) -> int | None:
+        """The atom at the probe point, modulo PRIME; None when it is not a rational function."""
+        kind = type(x)
+        if kind is Coef:
+            return x.probe
+        if kind is int:
+            return x % PRIME
+        if kind is Fraction:
+            return x.numerator * pow(x.denominator, -1, PRIME) % PRIME
+        if x not in self._leaf_probe:
+            if isinstance(x, Linear):
+                total = self.value(x.constant)
+                for sym, c in x.terms.items():
+                    total = (total + self.value(c) * self._expr_value(sym)) % PRIME
+                self._leaf_probe[x] = total
+            else:
+                self._leaf_probe[x] = self._expr_value(x)
+        return self._leaf_probe[x]
 
-    def value(self, expr: Expr) -> int | None:
-        """`expr` at the probe point, modulo PRIME; None when it is not a rational function."""
-        if expr.is_Integer:
-            return int(expr) % PRIME
+    def _expr_value(self, expr: Expr) -> int | None:
         if expr.is_Rational:
-            return int(expr.p) * pow(int(expr.q), -1, PRIME) % PRIME
+            return self.value(to_atom(expr))
         if expr.is_Symbol:
-            if expr not in self.probe:
-                self.probe[expr] = self._random.randrange(2, PRIME - 1)
-            return self.probe[expr]
+            if expr not in self._leaf_probe:
+                self._leaf_probe[expr] = self._random.randrange(2, PRIME - 1)
+            return self._leaf_probe[expr]
         if expr.is_Add or expr.is_Mul:
             total = 0 if expr.is_Add else 1
             for arg in expr.args:
-                v = self.value(arg)
+                v = self._expr_value(arg)
                 if v is None:
                     return None
                 total = (total + v) % PRIME if expr.is_Add else total * v % PRIME
             return total
         if expr.is_Pow and expr.exp.is_Integer:
-            base = self.value(expr.base)
+            base = self._expr_value(expr.base)
             if base is None or (base == 0 and expr.exp < 0):
                 return None
             return pow(base, int(expr.exp), PRIME)
         return None
 
-    def is_zero(self, expr: Expr) -> bool:
-        if expr.is_Number:
-            return expr == 0
-        v = self.value(expr)
+    def is_zero(self, x: Atom) -> bool:
+        if is_number(x):
+            return x == 0
+        v = self.value(x)
         if v is not None:
             return v == 0
-        return sympy.simplify(self.resolve(expr)) == 0
+        return sympy.simplify(self.resolve(x)) == 0
 
-    def _table(self, k: sympy.Symbol) -> tuple[Expr, dict[Expr, int | Expr]]:
-        """A definition as (coefficient, {base: exponent}) with bases free of definitions:
-        a product of products merges tables, so a chain of n stages costs O(n) dict work
-        and no sympy product is built until the end. A sum inside is rebuilt as one base."""
-        if k in self.factors:
-            return self.factors[k]
-        coeff, rest = self.defs[k].as_coeff_Mul()
-        table: dict[Expr, Expr] = {}
-        for base, exp in rest.as_powers_dict().items():
-            exp = int(exp) if exp.is_Integer else exp   # plain ints: no sympy arithmetic
-            if base in self.defs and isinstance(exp, int):
-                c, inner = self._table(base)
-                coeff *= c ** exp
-                for b, e in inner.items():
-                    table[b] = table.get(b, 0) + e * exp
-                continue
-            if base in self.defs or base.free_symbols & self.defs.keys():
-                base = base.xreplace({d: self._resolve_one(d) for d in base.free_symbols
-                                      if d in self.defs})
-            table[base] = table.get(base, 0) + exp
-        self.factors[k] = (coeff, table)
-        return self.factors[k]
+    def same(self, a: Atom, b: Atom) -> bool:
+        """Whether two atoms are equal (by their probes, else by `simplify`)."""
+        if is_number(a) and is_number(b):
+            return a == b
+        va, vb = self.value(a), self.value(b)
+        if va is not None and vb is not None:
+            return va == vb
+        return sympy.simplify(self.resolve(a) - self.resolve(b)) == 0
 
-    def _resolve_one(self, k: sympy.Symbol) -> Expr:
-        if k not in self.resolved:
-            coeff, factors = self._table(k)
-            self.resolved[k] = coeff * sympy.Mul(*[b ** e for b, e in factors.items() if e != 0])
-        return self.resolved[k]
+    # ------------------------------------------------------------ arithmetic
+    def _node(self, coeff: Fraction | int, factors: tuple, terms: tuple | None, probe: int | None) -> Coef:
+        node = Coef(self.count, coeff, factors, terms, probe)
+        self.count += 1
+        return node
 
-    def resolve(self, expr: Expr) -> Expr:
-        """`expr` with every definition symbol replaced by what it stands for."""
-        if expr.is_Rational:
-            return expr
-        needed = [s for s in expr.free_symbols if s in self.defs]
-        if not needed:
-            return expr
-        # tables in creation order, so that the recursion in _table stays shallow
-        for k in sorted(self._closure(needed), key=self.index.__getitem__):
-            self._table(k)
-        return expr.xreplace({k: self._resolve_one(k) for k in needed})
+    def _product(self, coeff: Fraction | int, table: dict) -> Atom:
+        """coeff * prod(f ** e) as an atom: a number, a lone factor, or a product node."""
+        factors = tuple((f, e) for f, e in table.items() if e != 0)
+        if coeff == 0 or not factors:
+            return coeff
+        if coeff == 1 and len(factors) == 1 and factors[0][1] == 1:
+            return factors[0][0]
+        probe = self.value(coeff)
+        for f, e in factors:
+            v = self.value(f)
+            if v is None or (v == 0 and e < 0):
+                probe = None
+                break
+            if e == 1:
+                probe = probe * v % PRIME
+            elif e == -1:
+                if v not in self._inverse:
+                    self._inverse[v] = pow(v, -1, PRIME)
+                probe = probe * self._inverse[v] % PRIME
+            else:
+                probe = probe * pow(v, e, PRIME) % PRIME
+        return self._node(coeff, factors, None, probe)
 
-    def _closure(self, keys: list[sympy.Symbol]) -> set[sympy.Symbol]:
-        seen, stack = set(keys), list(keys)
+    def _parts(self, x: Atom) -> tuple[Fraction | int, tuple]:
+        """(coefficient, factors) of a non-number atom; a small product of leaves is opened
+        (so that N/N cancels at once), a product of nodes is kept whole (shared)."""
+        if isinstance(x, Coef) and x.leafy:
+            return x.coeff, x.factors
+        return 1, ((x, 1),)
+
+    def scale(self, q: Fraction | int, x: Atom) -> Atom:
+        """q * x, sharing x's factors."""
+        if is_number(x):
+            return q * x
+        if q == 0:
+            return 0
+        if q == 1:
+            return x
+        if isinstance(x, Coef) and x.terms is None:
+            probe = None if x.probe is None else self.value(q) * x.probe % PRIME
+            return self._node(q * x.coeff, x.factors, None, probe)
+        return self._product(q, {x: 1})
+
+    def mul(self, a: Atom, b: Atom) -> Atom:
+        if is_number(a):
+            return self.scale(a, b)
+        if is_number(b):
+            return self.scale(b, a)
+        ca, fa = self._parts(a)
+        cb, fb = self._parts(b)
+        table: dict = {}
+        for f, e in fa + fb:
+            table[f] = table.get(f, 0) + e
+        return self._product(ca * cb, table)
+
+    def inverse(self, x: Atom) -> Atom:
+        if is_number(x):
+            return x if x in (1, -1) else Fraction(1) / x
+        c, factors = self._parts(x)
+        return self._product(c if c in (1, -1) else Fraction(1) / c, {f: -e for f, e in factors})
+
+    def add(self, parts: list[Atom]) -> Atom:
+        """The sum of atoms; 0 when it vanishes (by the probe, else by `simplify`)."""
+        constant: Fraction | int = 0
+        others: list[Atom] = []
+        for x in parts:
+            if is_number(x):
+                constant += x
+            else:
+                others.append(x)
+        if not others:
+            return constant
+        if constant == 0 and len(others) == 1:
+            return others[0]
+        terms = tuple(others) + ((constant,) if constant != 0 else ())
+        probe: int | None = 0
+        for x in terms:
+            v = self.value(x)
+            if v is None:
+                probe = None
+                break
+            probe = (probe + v) % PRIME
+        node = self._node(1, (), terms, probe)
+        if probe == 0 or (probe is None and sympy.simplify(self.resolve(node)) == 0):
+            return 0
+        return node
+
+    # ------------------------------------------------------------ back to sympy
+    def resolve(self, x: Atom, times: Expr | None = None) -> Expr:
+        """The atom as a sympy expression (times `times`, built into the same product).
+
+        A product reuses what an earlier call built for a product below it (the speed of
+        the set before, say), so that one flat sympy product is made per call."""
+        if not isinstance(x, Coef):
+            expr = as_sympy(x)
+            return expr if times is None else expr * times
+        key = (x, times)
+        if key not in self._resolved:
+            self._prepare(x)
+            if x.terms is None:
+                coeff, table = self._table(x, times)
+                self._resolved[key] = _build(coeff, table)
+            else:
+                self._resolved[key] = self._sum(x, times)
+        return as_sympy(self._resolved[key])
+
+    def _prepare(self, x: Coef) -> None:
+        """Resolve every sum below x, oldest first, so that no recursion runs deep."""
+        if x in self._ready:
+            return
+        seen, stack, sums = {x}, [x], []
         while stack:
-            for dep in self.defs[stack.pop()].free_symbols:
-                if dep in self.defs and dep not in seen and dep not in self.factors:
-                    seen.add(dep)
-                    stack.append(dep)
-        return seen
+            node = stack.pop()
+            if node.terms is not None and node is not x and node not in self._sum_expr:
+                sums.append(node)
+            for child in (node.terms if node.terms is not None else (f for f, _ in node.factors)):
+                if isinstance(child, Coef) and child not in seen and child not in self._ready:
+                    seen.add(child)
+                    stack.append(child)
+        for node in sorted(sums, key=lambda n: n.index):
+            self._sum_expr[node] = self._sum(node, None)
+            self._resolved[(node, None)] = self._sum_expr[node]
+        self._ready |= seen - {x}
+
+    def _sum(self, s: Coef, times: Expr | None) -> Expr | Linear:
+        """A sum as the product of its terms' common factors and the sum of what is left;
+        a sum of multiples of params and Linears is a Linear (no sympy)."""
+        tables = [self._term_table(t, times) for t in s.terms]
+        if times is None and all(len(table) <= 1 and all(e == 1 for e in table.values())
+                                 for _, table in tables):
+            total = linear([(c, next(iter(table), 1)) for c, table in tables])
+            if total is not None:
+                return total
+        common: Table = {}
+        if all(table for _, table in tables):
+            for base, e in tables[0][1].items():
+                es = [table.get(base, 0) for _, table in tables]
+                if all(v > 0 for v in es):
+                    common[base] = min(es)
+                elif all(v < 0 for v in es):
+                    common[base] = max(es)
+        rest = sympy.Add(*[_build(c, {b: e - common.get(b, 0) for b, e in table.items()})
+                           for c, table in tables])
+        return _build(1, {**common, rest: common.get(rest, 0) + 1})
+
+    def _term_table(self, t: Atom, times: Expr | None) -> tuple[Fraction | int, Table]:
+        if isinstance(t, Coef) and t.terms is None:
+            return self._table(t, times)
+        coeff, table = (t, {}) if is_number(t) else (1, {self._base(t): 1})
+        if times is not None:
+            table[times] = 1
+        return coeff, table
+
+    def _base(self, f: Atom) -> Expr:
+        return self._sum_expr[f] if isinstance(f, Coef) else f
+
+    def _table(self, x: Coef, times: Expr | None) -> tuple[Fraction, Table]:
+        """A product (times `times`) as (coefficient, {base: exponent}), bases free of nodes.
+        The products below are walked newest first, each once with its exponent summed over
+        the paths to it; one already resolved is taken whole (with `times` if it has it)."""
+        coeff: Fraction | int = 1
+        table: Table = {}
+        weight = {x: 1}
+        heap = [(-x.index, x)]
+        pending = times
+        while heap:
+            _, node = heapq.heappop(heap)
+            m = weight.pop(node)
+            if m == 0:
+                continue
+            if node is not x:
+                done = self._resolved.get((node, pending)) if m == 1 and pending is not None else None
+                if done is not None:
+                    table[done] = table.get(done, 0) + 1
+                    pending = None
+                    continue
+                done = self._resolved.get((node, None))
+                if done is not None:
+                    table[done] = table.get(done, 0) + m
+                    continue
+            if node.coeff != 1:
+                coeff *= _power(node.coeff, m)
+            for f, e in node.factors:
+                if isinstance(f, Coef) and f.terms is None:
+                    if f not in weight:
+                        weight[f] = 0
+                        heapq.heappush(heap, (-f.index, f))
+                    weight[f] += m * e
+                else:
+                    base = self._base(f)
+                    table[base] = table.get(base, 0) + m * e
+        if pending is not None:
+            table[pending] = table.get(pending, 0) + 1
+        return coeff, table
+
+
+def _power(q: Fraction | int, m: int) -> Fraction | int:
+    """q ** m exactly (an int to a negative power would be a float)."""
+    if m >= 0 or isinstance(q, Fraction):
+        return q ** m
+    return q ** -m if q in (1, -1) else Fraction(1, q) ** -m
+
+
+def _build(coeff: Fraction | int, table: Table) -> Expr:
+    """One sympy product of the coefficient and the powers of the table."""
+    return sympy.Mul(_sympy_number(coeff), *[as_sympy(b) if e == 1 else as_sympy(b) ** e
+                                              for b, e in table.items() if e != 0])

@@ -124,11 +124,11 @@ class MechanismGraph:
         return list(self.copies.get(body, []))
 
 
-def _count(train: Train, name: str) -> tuple[int, bool]:
-    """How many copies a body expands into, and whether its count was symbolic."""
-    count = train.bodies[name].count
-    bound = {p.symbol: p.value for p in train.params.values() if p.value is not None}
-    value = as_expr(count).subs(bound) if bound else count
+def _count(train: Train, name: str, bound: dict) -> tuple[int, bool]:
+    """How many copies a body expands into, and whether its count was symbolic (`bound`:
+    the params' values, gathered once per graph rather than once per body)."""
+    count = as_expr(train.bodies[name].count)
+    value = count.subs(bound) if bound and not count.is_Integer else count
     if value.is_Integer and int(value) >= 1:
         return int(value), False
     return 1, True
@@ -141,8 +141,9 @@ def build_graph(train: Train) -> MechanismGraph:
     bodies: list[str] = []
     symbolic: list[str] = []
     names = [train.ground] + [b for b in train.bodies if b != train.ground]
+    bound = {p.symbol: p.value for p in train.params.values() if p.value is not None}
     for name in names:
-        k, is_symbolic = _count(train, name)
+        k, is_symbolic = _count(train, name, bound)
         if is_symbolic:
             symbolic.append(name)
         expanded = [name] if k == 1 else [f"{name}[{j}]" for j in range(1, k + 1)]

@@ -73,8 +73,7 @@ def _same_speed(sol: Solution, x: str, y: str) -> bool:
     """Whether two bodies turn alike in every motion: their forms in the free speeds agree
     (each coefficient's difference is zero by the arena's exact probe)."""
     a, b = sol.forms[x], sol.forms[y]
-    zero = sympy.Integer(0)
-    return all(sol.arena.is_zero(a.get(s, zero) - b.get(s, zero)) for s in set(a) | set(b))
+    return all(sol.arena.same(a.get(s, 0), b.get(s, 0)) for s in set(a) | set(b))
 
 
 def mobility(graph: MechanismGraph, closure: Closure) -> tuple[Mobility, list[dg.Diagnostic]]:
