@@ -17,9 +17,11 @@ from __future__ import annotations
 import heapq
 import random
 from fractions import Fraction
+from functools import lru_cache
 from typing import Union
 
 import sympy
+from sympy.core.basic import ordering_of_classes
 
 Expr = sympy.Expr
 
@@ -184,7 +186,7 @@ class Arena:
             return self.value(to_atom(expr))
         if expr.is_Symbol:
             if expr not in self._leaf_probe:
-                self._leaf_probe[expr] = self._random.randrange(2, PRIME - 1)
+                self._leaf_probe[expr] = 2 + self._random.getrandbits(60)   # in [2, PRIME - 1)
             return self._leaf_probe[expr]
         if expr.is_Add or expr.is_Mul:
             total = 0 if expr.is_Add else 1
@@ -224,35 +226,21 @@ class Arena:
         self.count += 1
         return node
 
-    def _product(self, coeff: Fraction | int, table: dict) -> Atom:
-        """coeff * prod(f ** e) as an atom: a number, a lone factor, or a product node."""
-        factors = tuple((f, e) for f, e in table.items() if e != 0)
-        if coeff == 0 or not factors:
+    def _product(self, coeff: Fraction | int, factors: tuple, probe: int | None) -> Atom:
+        """coeff * prod(f ** e) as an atom: a number, a lone factor, or a product node;
+        `probe` is its value, which the caller has from its operands' probes."""
+        if not factors:
             return coeff
         if coeff == 1 and len(factors) == 1 and factors[0][1] == 1:
             return factors[0][0]
-        probe = self.value(coeff)
-        for f, e in factors:
-            v = self.value(f)
-            if v is None or (v == 0 and e < 0):
-                probe = None
-                break
-            if e == 1:
-                probe = probe * v % PRIME
-            elif e == -1:
-                if v not in self._inverse:
-                    self._inverse[v] = pow(v, -1, PRIME)
-                probe = probe * self._inverse[v] % PRIME
-            else:
-                probe = probe * pow(v, e, PRIME) % PRIME
         return self._node(coeff, factors, None, probe)
 
-    def _parts(self, x: Atom) -> tuple[Fraction | int, tuple]:
-        """(coefficient, factors) of a non-number atom; a small product of leaves is opened
-        (so that N/N cancels at once), a product of nodes is kept whole (shared)."""
-        if isinstance(x, Coef) and x.leafy:
-            return x.coeff, x.factors
-        return 1, ((x, 1),)
+    def _inverse_value(self, v: int | None) -> int | None:
+        if v is None or v == 0:
+            return None
+        if v not in self._inverse:
+            self._inverse[v] = pow(v, -1, PRIME)
+        return self._inverse[v]
 
     def scale(self, q: Fraction | int, x: Atom) -> Atom:
         """q * x, sharing x's factors."""
@@ -262,28 +250,39 @@ class Arena:
             return 0
         if q == 1:
             return x
-        if isinstance(x, Coef) and x.terms is None:
-            probe = None if x.probe is None else self.value(q) * x.probe % PRIME
+        v = self.value(x)
+        probe = None if v is None else self.value(q) * v % PRIME
+        if type(x) is Coef and x.terms is None:
             return self._node(q * x.coeff, x.factors, None, probe)
-        return self._product(q, {x: 1})
+        return self._node(q, ((x, 1),), None, probe)
 
     def mul(self, a: Atom, b: Atom) -> Atom:
         if is_number(a):
             return self.scale(a, b)
         if is_number(b):
             return self.scale(b, a)
-        ca, fa = self._parts(a)
-        cb, fb = self._parts(b)
-        table: dict = {}
-        for f, e in fa + fb:
-            table[f] = table.get(f, 0) + e
-        return self._product(ca * cb, table)
+        va, vb = self.value(a), self.value(b)
+        probe = None if va is None or vb is None else va * vb % PRIME
+        a_open, b_open = type(a) is Coef and a.leafy, type(b) is Coef and b.leafy
+        if a_open or b_open:   # a small product of leaves is opened, so that N/N cancels
+            table: dict = {}
+            for f, e in (a.factors if a_open else ((a, 1),)) + (b.factors if b_open else ((b, 1),)):
+                table[f] = table.get(f, 0) + e
+            coeff = (a.coeff if a_open else 1) * (b.coeff if b_open else 1)
+            return self._product(coeff, tuple((f, e) for f, e in table.items() if e != 0), probe)
+        if a is b:
+            return self._node(1, ((a, 2),), None, probe)
+        return self._node(1, ((a, 1), (b, 1)), None, probe)
 
     def inverse(self, x: Atom) -> Atom:
         if is_number(x):
             return x if x in (1, -1) else Fraction(1) / x
-        c, factors = self._parts(x)
-        return self._product(c if c in (1, -1) else Fraction(1) / c, {f: -e for f, e in factors})
+        probe = self._inverse_value(self.value(x))
+        if type(x) is Coef and x.leafy:
+            c = x.coeff
+            return self._product(c if c in (1, -1) else Fraction(1) / c,
+                                 tuple((f, -e) for f, e in x.factors), probe)
+        return self._node(1, ((x, -1),), None, probe)
 
     def add(self, parts: list[Atom]) -> Atom:
         """The sum of atoms; 0 when it vanishes (by the probe, else by `simplify`)."""
@@ -428,6 +427,35 @@ def _power(q: Fraction | int, m: int) -> Fraction | int:
 
 
 def _build(coeff: Fraction | int, table: Table) -> Expr:
-    """One sympy product of the coefficient and the powers of the table."""
-    return sympy.Mul(_sympy_number(coeff), *[as_sympy(b) if e == 1 else as_sympy(b) ** e
-                                              for b, e in table.items() if e != 0])
+    """One sympy product of the coefficient and the powers of the table. A long product's
+    factors are handed over in sympy's own order (`_order`), so that its sort in Mul finds
+    them sorted (n comparisons instead of n log n); products (a resolved speed reused)
+    come last, as Mul appends their factors, already sorted."""
+    args = [as_sympy(b) if e == 1 else as_sympy(b) ** e for b, e in table.items() if e != 0]
+    if len(args) > 8:
+        args = sorted((a for a in args if not a.is_Mul), key=_order) + [a for a in args if a.is_Mul]
+    return sympy.Mul(_sympy_number(coeff), *args)
+
+
+@lru_cache(maxsize=1 << 16)
+def _order(expr: sympy.Basic) -> tuple:
+    """A sort key that orders as sympy's Basic.compare does (class by ordering_of_classes,
+    else by name; then the length and items of the hashable content). Only a hint: Mul
+    sorts again, so a case where it differs costs comparisons, never correctness."""
+    name = type(expr).__name__
+    try:
+        rank: tuple = (ordering_of_classes.index(name), "")
+    except ValueError:
+        rank = (len(ordering_of_classes) + 1, name)
+    content = expr._hashable_content()
+    if expr.is_Symbol:   # a name and assumptions: nothing to order inside
+        return rank + (len(content), content)
+    return rank + (len(content), tuple(_item(x) for x in content))
+
+
+def _item(x: object) -> object:
+    if isinstance(x, sympy.Basic):
+        return _order(x)
+    if isinstance(x, frozenset):
+        return _order(sympy.Basic(*x))
+    return x
