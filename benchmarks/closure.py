@@ -9,8 +9,13 @@ equations (the meshes' relations, the joins, w_ring = 0) go to
 - `linsolve`: one `sympy.linsolve` in a subprocess that is killed after --timeout seconds;
   once it times out, larger n skip it.
 Each baseline gets its equations built beforehand (untimed); gearlang's time includes
-building its graph and equations. One warm-up of each runs first, and sympy's cache is
-cleared before each timed solve, so neither inherits the other's work.
+building its graph and equations (the `setup` column shows that part on its own). Both
+answer with exact, uncancelled products: gearlang's `Solution.speed(body, cancelled=False)`
+(the report cancels only what it prints, `Solution.speed(body)`), cramer's products of
+factors. One warm-up of each runs first, and sympy's cache is cleared before each timed
+solve, so neither inherits the other's work. Up to 25 sets each solver runs --repeat
+times, taking turns, and the medians are printed (a loaded machine's hiccups are larger
+than the smallest cases).
 
     python benchmarks/closure.py                 # n = 1 ... 200, then 1000 for the ratio
     python benchmarks/closure.py --sizes 1 2 4 --timeout 5 --far
@@ -19,9 +24,12 @@ cleared before each timed solve, so neither inherits the other's work.
 from __future__ import annotations
 
 import argparse
+import random
+import statistics
 import subprocess
 import sys
 import time
+from fractions import Fraction
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -74,18 +82,21 @@ def held_rings(n: int) -> tuple[str, ...]:
     return tuple(f"r{i}" for i in range(1, n + 1))
 
 
-def gearlang_closure(n: int, every: bool = True) -> tuple[float, float, sympy.Expr]:
+def gearlang_closure(n: int, every: bool = True) -> tuple[float, float, float, dict]:
     """Seconds to build the graph, eliminate and rebuild the last carrier's speed (the
-    stack's ratio); seconds more to rebuild every body's speed as a flat expression."""
+    stack's ratio); the same to every body's speed as a flat expression; the seconds of
+    the first two steps (graph and equations) alone; the speeds (body -> expression)."""
     train = stacked(n)
     start = time.perf_counter()
     closure = Closure(build_graph(train))
+    setup = time.perf_counter() - start
     solution = closure.eliminate(held=held_rings(n), inputs=("s1",))
-    last = solution.speed(f"a{n}")
+    last = solution.speed(f"a{n}", cancelled=False)
     ratio_time = time.perf_counter() - start
+    speeds = {f"a{n}": last}
     for body in closure.graph.bodies if every else ():
-        solution.speed(body)
-    return ratio_time, time.perf_counter() - start, last
+        speeds[body] = solution.speed(body, cancelled=False)
+    return ratio_time, time.perf_counter() - start, setup, speeds
 
 
 def linsolve_equations(n: int) -> tuple[list[sympy.Expr], list[sympy.Symbol]]:
@@ -110,7 +121,7 @@ def cramer_equations(n: int) -> list[tuple[sympy.Expr, sympy.Expr]]:
 
 
 def cramer_closure(blocks: list[tuple[sympy.Expr, sympy.Expr]],
-                   every: bool = True) -> tuple[float, float, sympy.Expr]:
+                   every: bool = True) -> tuple[float, float, dict]:
     """The block-structured baseline: set i's equations are linear in (w_p_i, w_a_i) once
     its ring is held (w_r_i = 0) and its sun turns with the carrier before it (w_s_i =
     w_a_(i-1)); Cramer's rule gives each as a factor times w_s_i, and every speed in w_s1
@@ -135,7 +146,8 @@ def cramer_closure(blocks: list[tuple[sympy.Expr, sympy.Expr]],
         below = sympy.Mul(w_s1, *factors_a[:i - 1])
         speeds[f"s{i}"], speeds[f"r{i}"] = below, sympy.Integer(0)
         speeds[f"p{i}"], speeds[f"a{i}"] = below * factors_p[i - 1], below * factors_a[i - 1]
-    return ratio_time, time.perf_counter() - start, last
+    speeds[f"a{len(blocks)}"] = last
+    return ratio_time, time.perf_counter() - start, speeds
 
 
 def _child(n: int) -> None:
@@ -155,16 +167,41 @@ def linsolve_time(n: int, timeout: float) -> float | None:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def check(n: int, speed: sympy.Expr) -> bool:
-    """The last carrier turns at prod N_s/(N_s + N_r) times the first sun (by hand)."""
-    expected = speed_symbol("s1")
+def teeth(n: int, seed: int) -> dict[str, int]:
+    """Random tooth counts for the check (a planet's count does not enter the ratio)."""
+    rng = random.Random(seed)
+    return {f"{k}{i}": rng.randrange(12, 120) for i in range(1, n + 1) for k in ("Ns", "Np", "Nr")}
+
+
+def by_hand(n: int, z: dict[str, int]) -> dict[str, Fraction]:
+    """Every speed at w_s1 = 1, set after set in Fractions (independent of both solvers):
+    ring held, N_s (w_s - w_a) = -N_p (w_p - w_a) and N_p (w_p - w_a) = N_r (0 - w_a)
+    give w_a = w_s N_s/(N_s + N_r) and w_p = w_a - N_s (w_s - w_a)/N_p."""
+    out: dict[str, Fraction] = {"frame": Fraction(0)}
+    w_s = Fraction(1)
     for i in range(1, n + 1):
-        ns, nr = sympy.Symbol(f"Ns{i}", positive=True), sympy.Symbol(f"Nr{i}", positive=True)
-        expected *= ns / (ns + nr)
-    values = {sympy.Symbol(f"{k}{i}", positive=True): sympy.Integer(17 + 3 * i + len(k))
-              for i in range(1, n + 1) for k in ("Ns", "Np", "Nr")}
+        ns, np_, nr = z[f"Ns{i}"], z[f"Np{i}"], z[f"Nr{i}"]
+        w_a = w_s * Fraction(ns, ns + nr)
+        out.update({f"s{i}": w_s, f"r{i}": Fraction(0), f"a{i}": w_a,
+                    f"p{i}": w_a - ns * (w_s - w_a) / np_})
+        w_s = w_a
+    return out
+
+
+def check(n: int, speeds: dict, seed: int = 1) -> bool:
+    """The last carrier turns at prod N_s/(N_s + N_r) times the first sun, and every body
+    returned at its speed by hand (`by_hand`), at random teeth."""
+    z = teeth(n, seed)
+    values = {sympy.Symbol(k, positive=True): sympy.Integer(v) for k, v in z.items()}
     values[speed_symbol("s1")] = sympy.Integer(1)
-    return speed.xreplace(values) == expected.xreplace(values)
+    ratio = Fraction(1)
+    for i in range(1, n + 1):
+        ratio *= Fraction(z[f"Ns{i}"], z[f"Ns{i}"] + z[f"Nr{i}"])
+    hand = by_hand(n, z)
+    if speeds[f"a{n}"].xreplace(values) != sympy.Rational(ratio.numerator, ratio.denominator):
+        return False
+    return all(expr.xreplace(values) == sympy.Rational(hand[b].numerator, hand[b].denominator)
+               for b, expr in speeds.items())
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -172,6 +209,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--sizes", type=int, nargs="*",
                         default=[1, 2, 4, 8, 12, 16, 25, 50, 100, 200])
     parser.add_argument("--timeout", type=float, default=20.0)
+    parser.add_argument("--repeat", type=int, default=5,
+                        help="runs of each solver up to 25 sets (medians are printed)")
     parser.add_argument("--far", type=int, nargs="*", default=[1000],
                         help="sizes past 200, for the ratio only")
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
@@ -179,16 +218,22 @@ def main(argv: list[str] | None = None) -> None:
     if args.child:
         _child(args.child)
         return
-    print(f"{'n':>5} {'gearlang s':>11} {'cramer s':>9} {'cramer/gl':>9} {'all speeds s':>13} "
-          f"{'cramer all s':>13} {'cramer/gl':>9} {'linsolve s':>14} {'linsolve/gl all':>16}  check")
+    print(f"{'n':>5} {'gearlang s':>11} {'setup s':>8} {'cramer s':>9} {'cramer/gl':>9} "
+          f"{'all speeds s':>13} {'cramer all s':>13} {'cramer/gl':>9} {'linsolve s':>14} "
+          f"{'linsolve/gl all':>16}  check")
     linsolve_alive = True
     gearlang_closure(1), cramer_closure(cramer_equations(1))   # warm-up: first-call costs
     for n in args.sizes:
-        clear_cache()   # each solver starts from an empty sympy cache
-        seconds, every, speed = gearlang_closure(n)
-        blocks = cramer_equations(n)
-        clear_cache()
-        c_ratio, c_every, c_speed = cramer_closure(blocks)
+        runs, c_runs = [], []
+        for _ in range(args.repeat if n <= 25 else 1):
+            clear_cache()   # each solver starts from an empty sympy cache
+            runs.append(gearlang_closure(n))
+            blocks = cramer_equations(n)
+            clear_cache()
+            c_runs.append(cramer_closure(blocks))
+        seconds, every, setup = (statistics.median(r[i] for r in runs) for i in range(3))
+        c_ratio, c_every = (statistics.median(r[i] for r in c_runs) for i in range(2))
+        speed, c_speed = runs[-1][3], c_runs[-1][2]   # every body's speed, checked below
         lin = linsolve_time(n, args.timeout) if linsolve_alive else None
         if lin is None and linsolve_alive:
             linsolve_alive = False
@@ -198,18 +243,18 @@ def main(argv: list[str] | None = None) -> None:
         else:
             lin_text, ratio_text = f"{lin:.3f}", f"{lin / every:.1f}x"
         ok = check(n, speed) and check(n, c_speed)
-        print(f"{n:>5} {seconds:>11.3f} {c_ratio:>9.3f} {c_ratio / seconds:>8.1f}x {every:>13.3f} "
-              f"{c_every:>13.3f} {c_every / every:>8.1f}x {lin_text:>14} {ratio_text:>16}  "
-              f"{'ok' if ok else 'WRONG'}", flush=True)
+        print(f"{n:>5} {seconds:>11.3f} {setup:>8.3f} {c_ratio:>9.3f} {c_ratio / seconds:>8.1f}x "
+              f"{every:>13.3f} {c_every:>13.3f} {c_every / every:>8.1f}x {lin_text:>14} "
+              f"{ratio_text:>16}  {'ok' if ok else 'WRONG'}", flush=True)
     for n in args.far:
         clear_cache()
-        seconds, _, speed = gearlang_closure(n, every=False)
+        seconds, _, setup, speed = gearlang_closure(n, every=False)
         blocks = cramer_equations(n)
         clear_cache()
         c_ratio, _, c_speed = cramer_closure(blocks, every=False)
         ok = check(n, speed) and check(n, c_speed)
-        print(f"{n:>5} {seconds:>11.3f} {c_ratio:>9.3f} {c_ratio / seconds:>8.1f}x {'(ratio only)':>13}"
-              f"  {'ok' if ok else 'WRONG'}", flush=True)
+        print(f"{n:>5} {seconds:>11.3f} {setup:>8.3f} {c_ratio:>9.3f} {c_ratio / seconds:>8.1f}x "
+              f"{'(ratio only)':>13}  {'ok' if ok else 'WRONG'}", flush=True)
 
 
 if __name__ == "__main__":
