@@ -150,6 +150,15 @@ def check_meshes(layout: Layout, steps: int = 3, progress=None) -> list[PairRepo
             reports.extend(wave_reports(layout, pair, steps, progress))
             continue
         angles = [pitch * k / steps for k in range(steps)]
+        if pair.kind is MeshKind.WORM:   # crossed axes: gearlang.cad.checks.worm
+            from gearlang.cad.checks.worm import check_worm_pair
+            cache: dict = {}
+            for ia, ib in mesh_instances(layout, pair):
+                for angle in angles:
+                    reports.append(check_worm_pair(layout, pair, ia, ib, angle, cache))
+                    if progress:
+                        progress(f"{ia} -- {ib}")
+            continue
         if pair.a in layout.noncircular:
             angles = noncircular_angles(layout, pair)
         for ia, ib in mesh_instances(layout, pair):

@@ -19,6 +19,7 @@ from gearlang.cad.layout.pairs import (analysis_pair_figures, gear_allowances, r
 from gearlang.cad.layout.phases import place_phases
 from gearlang.cad.layout.placement import Layout, Placement
 from gearlang.cad.layout.speeds import choose_input, pose_state, ratios_from_analysis, willis_ratios
+from gearlang.cad.layout.worm import worm_layout
 from gearlang.diagnostics import GearlangError
 from gearlang.model import BodyKind, MeshKind, Model, Train
 
@@ -28,11 +29,17 @@ def build_layout(train: Train, analysis: object = None) -> Layout:
     noncircular = noncircular_gears(train)
     specs = {name: equivalent_spec(noncircular[name]) if name in noncircular
              else gear_spec(train, gear) for name, gear in train.gears.items()}
+    worms = worm_layout(train, specs)   # the ZI worm and its wheel (gearlang.cad.layout.worm)
     pairs = (analysis_pair_figures(train, analysis, specs) if analysis is not None
              else standard_pair_figures(train, specs))
     pairs = noncircular_figures(noncircular, pairs)
     for gear, share in gear_allowances(train, pairs, specs).items():
         specs[gear] = specs[gear].with_(thickness_allowance=share)
+    for pair in pairs:   # a worm pair's backlash is all the wheel's (gearlang.cad.layout.worm)
+        if pair.kind is MeshKind.WORM:
+            worm, wheel = (pair.a, pair.b) if pair.a in worms else (pair.b, pair.a)
+            specs[worm] = specs[worm].with_(thickness_allowance=0.0)
+            specs[wheel] = specs[wheel].with_(thickness_allowance=pair.backlash)
     for pair in pairs:   # the tips the analysis reports, so the teeth keep their clearance
         if pair.tip_shortening > 0 and pair.kind is MeshKind.EXTERNAL:
             for gear in (pair.a, pair.b):
@@ -41,6 +48,7 @@ def build_layout(train: Train, analysis: object = None) -> Layout:
     ring_tip_relief(specs, pairs)
     layout = Layout(train, specs, pairs, _instances(train), None, analysis=analysis,
                     noncircular=noncircular)
+    layout.worms = worms
     layout.cones = bevel_cones(train, specs)
     specs.update(bevel_face_widths(train, specs, layout.cones))
     place_faces(layout)

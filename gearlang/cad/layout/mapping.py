@@ -16,7 +16,7 @@ from gearlang.cad.spec import MM, GearSpec
 from gearlang.diagnostics import Diagnostic, Label, error
 from gearlang.model import Gear, GearKind, Hand, MeshKind, Train
 
-SUPPORTED_MESHES = (MeshKind.EXTERNAL, MeshKind.INTERNAL, MeshKind.RACK, MeshKind.BEVEL)
+SUPPORTED_MESHES = (MeshKind.EXTERNAL, MeshKind.INTERNAL, MeshKind.RACK, MeshKind.BEVEL, MeshKind.WORM)
 
 
 def _number(value: sympy.Expr | None, train: Train) -> float | None:
@@ -28,8 +28,9 @@ def _number(value: sympy.Expr | None, train: Train) -> float | None:
     return float(bound)
 
 
-def cad_diagnostics(train: Train) -> list[Diagnostic]:
-    """Everything in `train` that stops the CAD build, as diagnostics with spans."""
+def cad_diagnostics(train: Train, codegen: bool = False) -> list[Diagnostic]:
+    """Everything in `train` that stops the CAD build (`codegen`: the script), as
+    diagnostics with spans."""
     out: list[Diagnostic] = []
     for gear in train.gears.values():
         spans = gear.attribute_spans
@@ -43,7 +44,7 @@ def cad_diagnostics(train: Train) -> list[Diagnostic]:
                              spans.get("teeth", gear.span),
                              help="give the parameter a value, e.g. `param Ns = 24`"))
         elif gear.kind is GearKind.WORM:
-            pass   # its starts are no tooth count; its mesh is refused below (cad-worm-mesh)
+            pass   # its starts are no tooth count (gearlang.cad.layout.worm)
         elif not teeth.is_integer or int(teeth) < 3:
             out.append(error("cad-bad-teeth", f"`{gear.name}` needs a whole tooth count of "
                              f"at least 3 to be built, not {teeth}", spans.get("teeth", gear.span)))
@@ -55,13 +56,7 @@ def cad_diagnostics(train: Train) -> list[Diagnostic]:
                                   "or on the gear"))
     for mesh in train.meshes:
         if mesh.kind is MeshKind.WORM:
-            out.append(error(
-                "cad-worm-mesh", f"the CAD commands do not build worm drives yet (`{mesh.a} -- {mesh.b}`)",
-                mesh.span, label="no worm thread or worm wheel solids",
-                notes=("a wheel cut by the worm's envelope (a simulated hob) or a throated helical "
-                       "wheel is not built, so no solid is made rather than a wrong one",),
-                help="the analysis covers the worm pair (`gearlang analyze`); the CAD commands "
-                     "build external, internal, rack and straight bevel meshes"))
+            out.extend(_worm_refusals(train, mesh, codegen))
         elif mesh.kind not in SUPPORTED_MESHES and mesh.transmission is None:
             labels = [Label(train.gears[n].span, f"`{n}` declared here")
                       for n in (mesh.a, mesh.b) if n in train.gears]
@@ -73,6 +68,27 @@ def cad_diagnostics(train: Train) -> list[Diagnostic]:
     out.extend(_bevel_trains(train))
     out.extend(noncircular_diagnostics(train))
     return out
+
+
+def _worm_refusals(train: Train, mesh, codegen: bool) -> list[Diagnostic]:
+    """What stops a worm mesh: codegen does not write worm drives; the CAD room builds the
+    ZI worm and an unshifted throated wheel only (gearlang.cad.layout.worm)."""
+    if codegen:
+        return [error(
+            "cad-worm-mesh", f"`gearlang codegen` does not write worm drives yet (`{mesh.a} -- {mesh.b}`)",
+            mesh.span, label="no worm thread or worm wheel in the script",
+            notes=("`gearlang cad` builds the pair (a ZI worm and its helical wheel)",),
+            help="build the worm drive with `gearlang cad FILE -o drive.step`; codegen writes "
+                 "scripts of external, internal, rack and straight bevel meshes")]
+    wheel = train.gears[mesh.b] if train.gears[mesh.a].kind is GearKind.WORM else train.gears[mesh.a]
+    shift = _number(wheel.profile_shift, train)
+    if shift:
+        return [error(
+            "cad-unsupported-mesh", f"the CAD commands build worm wheels without profile shift; "
+            f"`{wheel.name}` has x = {shift:g}", wheel.attribute_spans.get("profile_shift", wheel.span),
+            label="a shifted worm wheel",
+            help="drop the wheel's `profile_shift` for the CAD build (the analysis covers the shifted pair)")]
+    return []
 
 
 def _bevel_trains(train: Train) -> list[Diagnostic]:

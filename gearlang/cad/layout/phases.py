@@ -21,6 +21,7 @@ import math
 
 from gearlang.cad.layout.bevel import contact_angles, phase_errors
 from gearlang.cad.layout.placement import Layout, PairFigures, Placement, pitch_fraction
+from gearlang.cad.layout.worm import worm_mate_phase
 from gearlang.model import GearKind, MeshKind
 
 
@@ -75,6 +76,8 @@ def _mate_phase(layout: Layout, pa: Placement, a: str, phi_a: float, pb: Placeme
     ga, gb = layout.train.gears[a], layout.train.gears[b]
     if gb.kind is GearKind.RACK or ga.kind is GearKind.RACK:
         return 0.0  # racks are phased by their x offset (gearlang.cad.solids.rack.rack_phase)
+    if pair.kind is MeshKind.WORM:   # crossed axes: gearlang.cad.layout.worm
+        return worm_mate_phase(layout, pa, a, phi_a, pb, b)
     if pair.kind is MeshKind.BEVEL:
         # contact on the pitch line in the plane of both axes (local angles g_a, g_b); a
         # tooth of one in a space of the other (u_a + u_b = 1/2)

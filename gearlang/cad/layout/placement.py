@@ -82,6 +82,7 @@ class Layout:
     waves: dict = field(default_factory=dict)   # flexspline gear -> layout.harmonic.StrainWave
     # bevel placements in order: (placed instance, its gear, new instance, its gear)
     bevel_walk: list[tuple[str, str, str, str]] = field(default_factory=list)
+    worms: dict = field(default_factory=dict)   # worm gear -> layout.worm.WormPair
 
     def pose(self, angle: float) -> dict[str, tuple[float, float, float]]:
         """(x, y, rotation) of every body instance at input angle `angle` (rad); racks

@@ -131,6 +131,8 @@ def gear_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, t
         shape = placed(shape, x, y, gear_height(layout, p, gear), p.phase[gear] + turn)
         o = orientation_at(layout, p, angle)
         return shape if o is None else tilted(shape, x, y, o.apex, o.tilt, o.azimuth)
+    if gear in layout.worms or any(w.wheel == gear for w in layout.worms.values()):
+        return worm_instance(layout, p, gear, x, y, turn, cache)
     if gear in layout.noncircular:
         key = layout.noncircular[gear]
         if key not in cache.solids:
@@ -139,6 +141,28 @@ def gear_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, t
     if layout.train.gears[gear].kind is GearKind.RACK:
         return placed(rack_solid(spec, layout, gear), x, y, p.z[gear], 0.0)
     return placed(cache.gear(spec, gear), x, y, p.z[gear], p.phase[gear] + turn)
+
+
+def worm_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, turn: float,
+                  cache: SolidCache) -> TopoDS_Shape:
+    """A worm on its crossed axis beside the wheel it meshes, or a throated worm wheel,
+    posed (gearlang.cad.solids.worm, gearlang.cad.layout.worm); a throated wheel there means its
+    helical wheel, tips on the throat cylinder."""
+    from gearlang.cad.layout.worm import worm_axis
+    from gearlang.cad.solids.worm import wheel_solid, worm_placed, worm_solid
+    spec = layout.specs[gear]
+    if gear in layout.worms:
+        key = ("worm", spec)
+        if key not in cache.solids:
+            cache.solids[key] = worm_solid(spec)
+        wheel = layout.worms[gear].wheel
+        mate = next(q.name for q in layout.bodies.values() if wheel in q.gears)
+        origin, n, d, _ = worm_axis(layout, p.name, mate)
+        return worm_placed(cache.solids[key], spec, origin, n, d, p.phase[gear] + turn)
+    key = ("worm wheel", spec)
+    if key not in cache.solids:
+        cache.solids[key] = wheel_solid(spec)
+    return placed(cache.solids[key], x, y, p.z[gear], p.phase[gear] + turn)
 
 
 def gear_height(layout: Layout, p: Placement, gear: str) -> float:

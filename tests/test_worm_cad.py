@@ -1,0 +1,163 @@
+"""CAD of worm drives (issue 15 item 5): the ZI worm thread and its helical wheel are valid
+solids of the sizes the hand formulas give, placed on crossed axes at a = m_x (q + z2) / 2
+and phased in mesh (no overlap, flanks apart by the backlash), and `gearlang cad` writes
+the worm example to STEP. Figures by hand (DIN 3975): d_a1 = (q + 2) m_x, d_f1 = (q - 2.5)
+m_x, axial thread thickness s_x = pi m_x / 2 at d1 and axial pitch p_x = pi m_x, throat
+d_a2 = (z2 + 2) m_x, throat radius r_t = a - d_a2 / 2. The sweep of poses across a pitch
+of the example is benchmarks/sweeps/test_worm_sweep.py (a minute a pose)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("OCP")
+
+from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge  # noqa: E402
+from OCP.BRepExtrema import BRepExtrema_DistShapeShape  # noqa: E402
+from OCP.BRepIntCurveSurface import BRepIntCurveSurface_Inter  # noqa: E402
+from OCP.gp import gp_Dir, gp_Lin, gp_Pnt  # noqa: E402
+
+from gearlang import cli  # noqa: E402
+from gearlang.cad.checks.meshes import check_meshes  # noqa: E402
+from gearlang.cad.checks.refusals import layout_diagnostics  # noqa: E402
+from gearlang.cad.checks.verify import check_solid  # noqa: E402
+from gearlang.cad.layout.build import prepare  # noqa: E402
+from gearlang.cad.layout.mapping import cad_diagnostics  # noqa: E402
+from gearlang.cad.solids.assembly import build_parts  # noqa: E402
+from gearlang.cad.solids.worm import wheel_solid, worm_solid  # noqa: E402
+from gearlang.frontend import compile_file, compile_text  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "worm_reducer.gear"
+M_X, Q, Z1, Z2 = 4.0, 10, 2, 40   # the example's reducer
+
+SMALL = """
+train small {
+    module 1mm
+    ground frame
+    worm w (starts = 1, diameter_factor = 8, hand = right, face_width = 8mm)
+    gear wheel (teeth = 14, face_width = 5mm)
+    revolute w, wheel -> frame
+    mesh w -- wheel (backlash = 0.1mm)
+    analyze { input w  output wheel }
+}
+"""
+"""A small pair for the in-suite mesh check: m_x = 1 mm, z1 = 1, q = 8, z2 = 14, j_t = 0.1 mm."""
+
+
+def _reducer_layout():
+    model = compile_file(EXAMPLE).model
+    train = model.train("reducer")
+    assert not [d for d in cad_diagnostics(train) if d.severity.value == "error"]
+    layout = prepare(model, train)
+    assert not [d.code for d in layout_diagnostics(layout) if d.severity.value == "error"]
+    return layout
+
+
+def _crossings(shape, origin, direction) -> list[float]:
+    """Parameters along the line where it crosses the faces of `shape`, sorted."""
+    found = BRepIntCurveSurface_Inter()
+    found.Init(shape, gp_Lin(gp_Pnt(*origin), gp_Dir(*direction)), 1e-9)
+    out = []
+    while found.More():
+        out.append(found.W())
+        found.Next()
+    return sorted(out)
+
+
+def test_worm_thread_has_the_hand_formula_sizes() -> None:
+    """Tip and root diameters, axial thread thickness and axial pitch of the ZI worm."""
+    layout = _reducer_layout()
+    spec = layout.specs["w"]
+    solid = worm_solid(spec)
+    check = check_solid(solid)
+    assert check.valid and check.closed and check.volume > 0
+    r1 = Q * M_X / 2
+    # radial lines at mid height through the tooth centres (tooth 0 at angle 0 at z = 0,
+    # turned by the twist) meet the tip, through the space centres the root
+    h = spec.face_width / 2
+    tooth = h * math.tan(spec.helix) / r1
+    for k in range(Z1):
+        for a, expected in ((tooth + 2 * math.pi * k / Z1, (Q + 2) * M_X / 2),
+                            (tooth + math.pi * (2 * k + 1) / Z1, (Q - 2.5) * M_X / 2)):
+            hits = _crossings(solid, (0.0, 0.0, h), (math.cos(a), math.sin(a), 0.0))
+            assert max(hits) == pytest.approx(expected, rel=1e-6)
+    # a line parallel to the axis on the reference cylinder: chords of s_x, spaced p_x / z1
+    hits = _crossings(solid, (r1, 0.0, 0.0), (0.0, 0.0, 1.0))
+    hits = [w for w in hits if 1e-6 < w < spec.face_width - 1e-6]
+    first = 0 if _inside(solid, (r1, 0.0, (hits[0] + hits[1]) / 2)) else 1
+    chords = [hits[i + 1] - hits[i] for i in range(first, len(hits) - 1, 2)]
+    assert len(chords) >= 4   # 60 mm of worm: 4 whole threads on the line
+    for chord in chords:
+        assert chord == pytest.approx(math.pi * M_X / 2, rel=1e-5)
+    starts = hits[first::2]
+    for a, b in zip(starts, starts[1:]):
+        assert b - a == pytest.approx(math.pi * M_X, rel=1e-5)   # z1 = 2 threads: p_x apart
+
+
+def _inside(shape, point) -> bool:
+    from OCP.BRepClass3d import BRepClass3d_SolidClassifier
+    from OCP.TopAbs import TopAbs_IN
+    return BRepClass3d_SolidClassifier(shape, gp_Pnt(*point), 1e-9).State() == TopAbs_IN
+
+
+def test_wheel_tip_is_the_throat_diameter_and_clears_the_worm_root() -> None:
+    """The wheel's tip radius is d_a2 / 2 = (z2 + 2) m_x / 2, and the worm's axis, placed
+    at a = m_x (q + z2) / 2 from the wheel's, is r_t = a - d_a2 / 2 from the wheel."""
+    layout = _reducer_layout()
+    wheel = layout.specs["wheel"]
+    assert wheel.pitch_radius == pytest.approx(Z2 * M_X / 2, rel=1e-12)
+    assert math.tan(abs(wheel.helix)) == pytest.approx(Z1 / Q, rel=1e-12)   # helix = lead angle
+    solid = wheel_solid(wheel)
+    assert check_solid(solid).valid
+    tip = max(w for k in range(40) for w in _crossings(
+        solid, (0.0, 0.0, wheel.face_width / 2), (math.cos(k * 0.0157), math.sin(k * 0.0157), 0.0)))
+    assert tip == pytest.approx((Z2 + 2) * M_X / 2, rel=1e-6)
+    parts = {p.name: p.shape for p in build_parts(layout, 0.0)}
+    a = M_X * (Q + Z2) / 2
+    pw, pg = layout.bodies["w"], layout.bodies["wheel"]
+    assert math.hypot(pw.x - pg.x, pw.y - pg.y) == pytest.approx(a, rel=1e-12)
+    # the worm's axis: through the worm's middle, normal to the line of centres and the wheel axis
+    centre = ((pw.x, pw.y, wheel.face_width / 2))
+    ux, uy = (pg.x - pw.x) / a, (pg.y - pw.y) / a
+    axis = BRepBuilderAPI_MakeEdge(gp_Pnt(centre[0] - 40 * uy, centre[1] + 40 * ux, centre[2]),
+                                   gp_Pnt(centre[0] + 40 * uy, centre[1] - 40 * ux, centre[2])).Edge()
+    gap = BRepExtrema_DistShapeShape(axis, parts["wheel"]).Value()
+    assert gap == pytest.approx(a - (Z2 + 2) * M_X / 2, rel=1e-6)
+
+
+def test_small_worm_pair_meshes_with_its_backlash() -> None:
+    """A small pair posed at input angles 0 and a half pitch of the worm: no overlap, the
+    least flank distance j_t cos(alpha_n) cos(gamma) / 2 within 1 um."""
+    compilation = compile_text(SMALL, "small.gear")
+    assert not compilation.diagnostics.has_errors
+    model = compilation.model
+    layout = prepare(model, model.train("small"))
+    gamma = math.atan(1 / 8)
+    expected = 0.1 * math.cos(math.radians(20)) * math.cos(gamma) / 2
+    reports = check_meshes(layout, 2)
+    assert len(reports) == 2
+    for report in reports:
+        assert report.expected_distance == pytest.approx(expected, rel=1e-12)
+        assert report.figures.overlap_volume == 0.0
+        assert report.figures.min_distance == pytest.approx(expected, abs=1e-3)
+        assert report.ok
+
+
+def test_cad_writes_the_worm_example_to_step(tmp_path: Path) -> None:
+    out = tmp_path / "reducer.step"
+    assert cli.main(["cad", str(EXAMPLE), "--train", "reducer", "-o", str(out)]) == 0
+    assert out.stat().st_size > 1000
+
+
+def test_codegen_still_refuses_worm_drives(capsys) -> None:
+    """`gearlang codegen` does not write worm drives: `cad-worm-mesh`, exit 1."""
+    model = compile_file(EXAMPLE).model
+    for train in model.trains:
+        assert {d.code for d in cad_diagnostics(train, codegen=True)} == {"cad-worm-mesh"}
+        assert not cad_diagnostics(train)
+    assert cli.main(["codegen", str(EXAMPLE), "-o", "-"]) == 1
+    assert "cad-worm-mesh" in capsys.readouterr().err
