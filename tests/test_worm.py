@@ -195,11 +195,22 @@ def test_report_and_json_carry_the_worm() -> None:
     assert "efficiency, worm driving" in text
 
 
-def test_cad_refuses_worm_meshes() -> None:
+def test_cad_builds_worm_meshes_and_codegen_refuses_them() -> None:
+    """`gearlang cad` builds worm pairs (tests/test_worm_cad.py); `codegen` refuses them."""
     from gearlang.cad.layout.mapping import cad_diagnostics
     result = run()
-    found = [d.code for d in cad_diagnostics(result.model.trains[0])]
+    assert cad_diagnostics(result.model.trains[0]) == []
+    found = [d.code for d in cad_diagnostics(result.model.trains[0], codegen=True)]
     assert found == ["cad-worm-mesh"]
+
+
+def test_cad_refuses_a_shifted_worm_wheel() -> None:
+    """The CAD room builds unshifted wheels only: a located cad-unsupported-mesh on the shift."""
+    from gearlang.cad.layout.mapping import cad_diagnostics
+    result = run(wheel="teeth = 40, profile_shift = 0.5")
+    found = cad_diagnostics(result.model.trains[0])
+    assert [d.code for d in found] == ["cad-unsupported-mesh"]
+    assert "x = 0.5" in found[0].message and found[0].span is not None
 
 
 def test_centre_distance_help_names_the_shift_that_fits() -> None:
@@ -223,16 +234,16 @@ def test_shaft_angle_of_90_degrees_is_accepted() -> None:
     assert "worm-shaft-angle" not in codes(run(attrs="kind = worm, shaft_angle = 90deg"))
 
 
-def test_cad_command_refuses_the_worm_example(tmp_path) -> None:
-    """`gearlang cad` on examples/worm_reducer.gear: a located cad-worm-mesh, exit 1, no file."""
+def test_codegen_command_refuses_the_worm_example(tmp_path) -> None:
+    """`gearlang codegen` on examples/worm_reducer.gear: a located cad-worm-mesh, exit 1, no file."""
     import os
     import subprocess
     import sys
     from pathlib import Path
     root = Path(__file__).resolve().parent.parent
-    out = tmp_path / "worm.step"
+    out = tmp_path / "worm.py"
     env = dict(os.environ, PYTHONPATH=str(root))
-    done = subprocess.run([sys.executable, "-m", "gearlang", "cad", "examples/worm_reducer.gear", "-o", str(out)],
+    done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", "examples/worm_reducer.gear", "-o", str(out)],
                           capture_output=True, text=True, cwd=root, env=env)
     assert done.returncode == 1 and not out.exists(), done.stderr
     assert "error[cad-worm-mesh]" in done.stderr and "worm_reducer.gear:27:5" in done.stderr

@@ -4,7 +4,7 @@ and phased in mesh (no overlap, flanks apart by the backlash), and `gearlang cad
 the worm example to STEP. Figures by hand (DIN 3975): d_a1 = (q + 2) m_x, d_f1 = (q - 2.5)
 m_x, axial thread thickness s_x = pi m_x / 2 at d1 and axial pitch p_x = pi m_x, throat
 d_a2 = (z2 + 2) m_x, throat radius r_t = a - d_a2 / 2. The sweep of poses across a pitch
-of the example is benchmarks/sweeps/test_worm_sweep.py (a minute a pose)."""
+of the example is benchmarks/sweeps/test_worm_sweep.py (minutes a pose)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,8 @@ from OCP.BRepIntCurveSurface import BRepIntCurveSurface_Inter  # noqa: E402
 from OCP.gp import gp_Dir, gp_Lin, gp_Pnt  # noqa: E402
 
 from gearlang import cli  # noqa: E402
-from gearlang.cad.checks.meshes import check_meshes  # noqa: E402
+from gearlang.cad.checks.meshes import PairReport  # noqa: E402
+from gearlang.cad.checks.worm import check_worm_pair, window  # noqa: E402
 from gearlang.cad.checks.refusals import layout_diagnostics  # noqa: E402
 from gearlang.cad.checks.verify import check_solid  # noqa: E402
 from gearlang.cad.layout.build import prepare  # noqa: E402
@@ -38,7 +39,7 @@ SMALL = """
 train small {
     module 1mm
     ground frame
-    worm w (starts = 1, diameter_factor = 8, hand = right, face_width = 8mm)
+    worm w (starts = 1, diameter_factor = 8, hand = right, face_width = 5mm)
     gear wheel (teeth = 14, face_width = 5mm)
     revolute w, wheel -> frame
     mesh w -- wheel (backlash = 0.1mm)
@@ -130,21 +131,24 @@ def test_wheel_tip_is_the_throat_diameter_and_clears_the_worm_root() -> None:
 
 
 def test_small_worm_pair_meshes_with_its_backlash() -> None:
-    """A small pair posed at input angles 0 and a half pitch of the worm: no overlap, the
-    least flank distance j_t cos(alpha_n) cos(gamma) / 2 within 1 um."""
+    """A small pair posed at a third of a worm turn (check_meshes' poses are benchmarks/
+    sweeps/test_worm_sweep.py's): no overlap, the least flank distance j_t cos(alpha_n)
+    cos(gamma) / 2 (the backlash all on the wheel, the thread centred) within 1 um."""
     compilation = compile_text(SMALL, "small.gear")
     assert not compilation.diagnostics.has_errors
     model = compilation.model
     layout = prepare(model, model.train("small"))
+    # the wheel's tip circle (8 mm) is inside the worm's tip cylinder (5 mm, a = 11 mm) for
+    # y < sqrt(8^2 - 6^2) = 5.29 mm: asin(5.29 / 8) = 0.722 rad = 1.61 pitches, so 2 + 1
+    assert window(layout.specs["w"], layout.specs["wheel"], 1.0 * (8 + 14) / 2) == 3
     gamma = math.atan(1 / 8)
     expected = 0.1 * math.cos(math.radians(20)) * math.cos(gamma) / 2
-    reports = check_meshes(layout, 2)
-    assert len(reports) == 2
-    for report in reports:
-        assert report.expected_distance == pytest.approx(expected, rel=1e-12)
-        assert report.figures.overlap_volume == 0.0
-        assert report.figures.min_distance == pytest.approx(expected, abs=1e-3)
-        assert report.ok
+    angle = 2 * math.pi / 3
+    report = PairReport("w", "wheel", angle, *check_worm_pair(layout, layout.pairs[0], "w", "wheel", angle, {}))
+    assert report.expected_distance == pytest.approx(expected, rel=1e-12)
+    assert report.figures.overlap_volume == 0.0
+    assert report.figures.min_distance == pytest.approx(expected, abs=1e-3)
+    assert report.ok
 
 
 def test_cad_writes_the_worm_example_to_step(tmp_path: Path) -> None:

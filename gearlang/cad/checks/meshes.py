@@ -155,7 +155,7 @@ def check_meshes(layout: Layout, steps: int = 3, progress=None) -> list[PairRepo
             cache: dict = {}
             for ia, ib in mesh_instances(layout, pair):
                 for angle in angles:
-                    reports.append(check_worm_pair(layout, pair, ia, ib, angle, cache))
+                    reports.append(PairReport(ia, ib, angle, *check_worm_pair(layout, pair, ia, ib, angle, cache)))
                     if progress:
                         progress(f"{ia} -- {ib}")
             continue
