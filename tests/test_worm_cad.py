@@ -165,3 +165,12 @@ def test_codegen_still_refuses_worm_drives(capsys) -> None:
         assert not cad_diagnostics(train)
     assert cli.main(["codegen", str(EXAMPLE), "-o", "-"]) == 1
     assert "cad-worm-mesh" in capsys.readouterr().err
+
+
+def test_the_worm_has_no_planar_outline_but_its_wheel_has() -> None:
+    """DXF and SVG outlines are mid-plane sections normal to a gear's axis: the worm's axis
+    lies in that plane, so it is left out; the wheel's section is its outline."""
+    from gearlang.cad.export.sections import has_outline, left_out
+    layout = _reducer_layout()
+    assert left_out(layout) == ["w"]
+    assert has_outline(layout, "wheel")

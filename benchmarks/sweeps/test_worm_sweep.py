@@ -33,3 +33,21 @@ def test_worm_example_meshes_at_three_poses(name: str) -> None:
     assert len(reports) == 3
     for report in reports:
         assert report.ok, (report.angle, report.figures)
+
+
+def test_a_misphased_wheel_fails_the_check() -> None:
+    """Negative control: the small pair of tests/test_worm_cad.py with its wheel turned a
+    quarter pitch off the phase of gearlang.cad.layout.worm: the teeth overlap the thread."""
+    import math
+    import sys
+    sys.path.insert(0, str(EXAMPLE.parents[1] / "tests"))
+    from test_worm_cad import SMALL
+    from gearlang.cad.checks.meshes import PairReport
+    from gearlang.cad.checks.worm import check_worm_pair
+    from gearlang.frontend import compile_text
+    model = compile_text(SMALL, "small.gear").model
+    layout = prepare(model, model.train("small"))
+    layout.bodies["wheel"].phase["wheel"] += 0.25 * 2 * math.pi / 14
+    angle = 2 * math.pi / 3
+    report = PairReport("w", "wheel", angle, *check_worm_pair(layout, layout.pairs[0], "w", "wheel", angle, {}))
+    assert report.figures.overlap_volume > 0 and not report.ok

@@ -123,8 +123,9 @@ def gear_loops(spec: GearSpec, x: float, y: float, angle: float,
 
 def has_outline(layout: Layout, gear: str) -> bool:
     """Whether `gear` is a cylindrical gear whose mid-plane section is its outline (not a
-    bevel, noncircular gear, rack or a harmonic drive's flexspline)."""
+    bevel, noncircular gear, rack, worm on its crossed axis or a harmonic drive's flexspline)."""
     return (gear in layout.specs and gear not in layout.cones and gear not in layout.noncircular
+            and gear not in layout.worms
             and gear not in layout.waves and layout.train.gears[gear].kind is not GearKind.RACK)
 
 
