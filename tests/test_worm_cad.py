@@ -8,6 +8,7 @@ of the example is benchmarks/sweeps/test_worm_sweep.py (minutes a pose)."""
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 
@@ -49,7 +50,9 @@ train small {
 """A small pair for the in-suite mesh check: m_x = 1 mm, z1 = 1, q = 8, z2 = 14, j_t = 0.1 mm."""
 
 
+@functools.cache
 def _reducer_layout():
+    """The example's reducer laid out once for the tests that only read it."""
     model = compile_file(EXAMPLE).model
     train = model.train("reducer")
     assert not [d for d in cad_diagnostics(train) if d.severity.value == "error"]
