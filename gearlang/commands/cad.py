@@ -70,7 +70,7 @@ def _load(args: argparse.Namespace, progress: Callable[[str], None] = lambda mes
         sys.stderr.write(f"gearlang: error: no state `{state}` in train `{train.name}` (states: {names})\n")
         return None, None, EXIT_USAGE
     from gearlang.cad.layout.mapping import cad_diagnostics
-    diagnostics += cad_diagnostics(train)
+    diagnostics += cad_diagnostics(train, codegen=getattr(args, "command", None) == "codegen")
     _render(diagnostics, args)
     if any(d.severity.value == "error" for d in diagnostics):
         return None, None, EXIT_ERRORS
@@ -331,8 +331,8 @@ def _print_summary(summary: dict, layout) -> None:
     if summary.get("output"):
         print(f"wrote {summary['output']} ({summary['format']})")
         for gear in summary.get("left_out", []):
-            print(f"  note: `{gear}` has no planar outline (a bevel, noncircular gear, rack or "
-                  "flexspline): left out of it")
+            print(f"  note: `{gear}` has no planar outline (a bevel, noncircular gear, rack, "
+                  "worm or flexspline): left out of it")
 
 
 def run_codegen(args: argparse.Namespace) -> int:

@@ -1,0 +1,53 @@
+"""The worm example's meshes through `--check` at three input angles across one axial
+pitch of the worm, for both trains (tests/test_worm_cad.py checks a small pair at two):
+no overlap and the flanks touching (the example's meshes have no backlash), and the
+solids valid. A minute or more a pose on a loaded machine.
+
+    python -m pytest benchmarks/sweeps/test_worm_sweep.py -q
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("OCP")
+
+from gearlang.cad.checks.meshes import check_meshes  # noqa: E402
+from gearlang.cad.checks.verify import check_solid  # noqa: E402
+from gearlang.cad.layout.build import prepare  # noqa: E402
+from gearlang.cad.solids.assembly import build_parts  # noqa: E402
+from gearlang.frontend import compile_file  # noqa: E402
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "worm_reducer.gear"
+
+
+@pytest.mark.parametrize("name", ["reducer", "hoist"])
+def test_worm_example_meshes_at_three_poses(name: str) -> None:
+    model = compile_file(EXAMPLE).model
+    layout = prepare(model, model.train(name))
+    for part in build_parts(layout, 0.3):
+        assert check_solid(part.shape).ok, part.name
+    reports = check_meshes(layout, 3)
+    assert len(reports) == 3
+    for report in reports:
+        assert report.ok, (report.angle, report.figures)
+
+
+def test_a_misphased_wheel_fails_the_check() -> None:
+    """Negative control: the small pair of tests/test_worm_cad.py with its wheel turned a
+    quarter pitch off the phase of gearlang.cad.layout.worm: the teeth overlap the thread."""
+    import math
+    import sys
+    sys.path.insert(0, str(EXAMPLE.parents[1] / "tests"))
+    from test_worm_cad import SMALL
+    from gearlang.cad.checks.meshes import PairReport
+    from gearlang.cad.checks.worm import check_worm_pair
+    from gearlang.frontend import compile_text
+    model = compile_text(SMALL, "small.gear").model
+    layout = prepare(model, model.train("small"))
+    layout.bodies["wheel"].phase["wheel"] += 0.25 * 2 * math.pi / 14
+    angle = 2 * math.pi / 3
+    report = PairReport("w", "wheel", angle, *check_worm_pair(layout, layout.pairs[0], "w", "wheel", angle, {}))
+    assert report.figures.overlap_volume > 0 and not report.ok
