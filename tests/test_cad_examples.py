@@ -22,8 +22,8 @@ from gearlang.cad.checks.verify import check_solid  # noqa: E402
 from gearlang.frontend import compile_file  # noqa: E402
 
 FILES = gear_files(EXAMPLES)
-NOT_BUILT: dict[str, str] = {"worm_reducer.gear": "cad-worm-mesh"}   # file name -> the code
-# that refuses it (docs/errors/cad.md, docs/errors/worm.md)
+NOT_BUILT: dict[str, str] = {}   # file name -> the code that refuses it (docs/errors/cad.md);
+# none now: the worm reducer builds (tests/test_worm_cad.py)
 SAMPLE = ("planetary.gear", "helical.gear", "harmonic.gear", "noncircular.gear", "bicycle_hub.gear")
 """The examples the suite builds (carrier and planets, helical, a deformed flexspline, a
 noncircular pair, a stdlib component's sets); benchmarks/sweeps/test_cad_sweeps.py builds
