@@ -26,8 +26,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 def main(argv: list[str]) -> int:
     from gearlang.analysis import api
     from gearlang.report.assemble import derivations, merge
-    from gearlang.report.render_html import render_html
-    from gearlang.report.render_latex import render_latex
+    from gearlang.report.render.html import render_html
+    from gearlang.report.render.latex import render_latex
     from report_checks import chromium, measure, overfull, pdflatex, problems
 
     os.chdir(ROOT)   # relative paths in the reports, as a user in the checkout sees them

@@ -13,7 +13,7 @@ eight-speed zf_8hp.gear when present, else simpson_3speed.gear) it times, median
 - **session, unchanged**: `Session.check` / `Session.analyze` of the same text again;
 - **session, comment edit**: one character typed into the first comment line (a new text:
   the file is parsed and elaborated again; the model's content is unchanged, so the cached
-  analysis is moved onto the new spans, gearlang.session_reuse);
+  analysis is moved onto the new spans, gearlang.session.reuse);
 - **session, value edit**: one digit of `face_width` changed, never back to the file's own
   (the model changes: the kinematics, constraints and circulating power come from the
   session's stage caches, which do not read face widths; the pair geometry, losses and

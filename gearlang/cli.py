@@ -241,7 +241,7 @@ def _dispatch(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
         if os.environ.get("GEARLANG_DEBUG"):
             raise
         from gearlang.commands.common import internal_error
-        from gearlang.diagnostics_render import render_all
+        from gearlang.diagnostics.render import render_all
 
         sys.stderr.write(render_all([internal_error(exc)], use_colour(getattr(args, "color", "auto"))))
         return EXIT_INTERNAL

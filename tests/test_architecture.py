@@ -28,18 +28,16 @@ PACKAGE = Path(__file__).resolve().parent.parent / "gearlang"
 # each other either: they are siblings fed by the analysis.
 STAGES: dict[str, int] = {
     # foundations every stage uses: source text, spans, diagnostics, exact numbers, limits
-    "_paths": 0, "_version": 0, "atomic": 0, "source": 0, "diagnostics": 0, "diagnostics_render": 0,
+    "_paths": 0, "_version": 0, "atomic": 0, "source": 0, "diagnostics": 0,   # diagnostics/render too
     "exact": 0, "limits": 0, "units": 0,
     # notebook display protocol: the types answer from it, the facade installs the renderer
     "display": 0,
     "syntax": 1,
-    "model": 2,        # the typed mechanism: the data types semantics fills in
-    "model_dump": 2,   # its stable text (model.py imports it; it imports no model type)
+    "model": 2,        # the typed mechanism semantics fills in; model/dump.py its stable text
     "semantics": 3,
     "frontend": 4,     # syntax + semantics -> model, for one file or text
     "analysis": 5,
-    "session": 6,
-    "session_reuse": 6,   # moving a cached analysis onto an edited text's spans
+    "session": 6,      # the warm engine; session/reuse.py moves a cached analysis onto an edit
     "report": 7, "cad": 7, "search": 7,
     "lsp": 7,          # the language server: session + syntax (fmt), fed by no sibling
     "commands": 8,
@@ -176,12 +174,23 @@ def test_cad_libraries_only_in_cad() -> None:
     assert not wrong, "build123d / OCP outside gearlang/cad/:\n" + "\n".join(wrong)
 
 
-@pytest.mark.parametrize("room", ["analysis", "cad"])
+ROOMS = sorted(str(p.parent.relative_to(PACKAGE)) for p in PACKAGE.rglob("__init__.py") if p.parent != PACKAGE)
+
+
+@pytest.mark.parametrize("room", ROOMS)
 def test_rooms_hold_at_most_a_dozen_modules(room: str) -> None:
+    """Every room (folder) holds at most 12 entries: modules and the rooms inside it."""
     top = [p for p in (PACKAGE / room).iterdir()
            if p.suffix == ".py" and p.name != "__init__.py" or
            p.is_dir() and (p / "__init__.py").exists()]
     assert len(top) <= 12, f"gearlang/{room}/ has {len(top)} entries: {sorted(p.name for p in top)}"
+
+
+def test_the_package_top_holds_at_most_a_dozen_modules() -> None:
+    """The package's own folder: at most 12 modules beside its rooms (the rooms are the
+    stages above, each checked on its own)."""
+    top = [p.name for p in PACKAGE.iterdir() if p.suffix == ".py" and p.name != "__init__.py"]
+    assert len(top) <= 12, f"gearlang/ has {len(top)} modules: {sorted(top)}"
 
 
 def test_modules_are_short_and_say_what_they_are_for() -> None:

@@ -25,7 +25,7 @@ import sympy.parsing.sympy_parser
 
 from tests.fuzz.harness import CaseTimeout, assert_ok, deadline, run_case
 from gearlang.diagnostics import Severity
-from gearlang.diagnostics_render import render_all
+from gearlang.diagnostics.render import render_all
 from gearlang.frontend import Compilation, compile_file, compile_text
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -101,9 +101,9 @@ def test_centres_off_the_x_axis_are_points():
     by = {tuple(c["bodies"]): c for c in data["instant_centers"]}
     assert by["a", "c"]["point"] == ["-120", "-140"] and by["a", "c"]["position"] is None
     assert by["frame", "c"]["point"] == ["60", "70"]
-    from gearlang.report.build_tables import instant_center_section
+    from gearlang.report.sections.tables import instant_center_section
     from gearlang.report.derivation import Derivation
-    from gearlang.report.render_text import render_text
+    from gearlang.report.render.text import render_text
 
     document = Derivation("t")
     document.add(instant_center_section(result.train()))
@@ -123,9 +123,9 @@ def test_without_a_module_the_report_speaks_in_module_units():
     """No module: r = N/2 module units (Eq. 1.5), so the a--b pitch point of two 20-tooth
     gears is 10 module units from a's axis; the report printed it as 10000 mm."""
     from gearlang.analysis.api import analyze
-    from gearlang.report.build_tables import instant_center_section, pitch_point_section
+    from gearlang.report.sections.tables import instant_center_section, pitch_point_section
     from gearlang.report.derivation import Derivation
-    from gearlang.report.render_text import render_text
+    from gearlang.report.render.text import render_text
 
     ta = analyze("""
 train t {

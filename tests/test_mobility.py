@@ -164,8 +164,8 @@ def test_symbolic_planet_count_is_counted_in_links_pairs_and_freedoms():
     ta = analyze_train(kit.build())
     counted = train_json(ta)["mobility"]
     assert (counted["links"], counted["pairs"], counted["freedoms"]) == ("n + 4", "3*n + 3", "5*n + 3")
-    from gearlang.report.build import mobility_section
-    from gearlang.report.render_text import render_text
+    from gearlang.report.sections.train import mobility_section
+    from gearlang.report.render.text import render_text
     from gearlang.report.derivation import Derivation
 
     document = Derivation("t")

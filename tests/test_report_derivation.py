@@ -73,7 +73,7 @@ def test_numeric_is_none_for_free_or_complex_values():
 
 def test_willis_form_is_the_same_relation_factored_by_carrier():
     from gearlang.analysis.result import Relation as Closure
-    from gearlang.report.build import willis_form
+    from gearlang.report.sections.train import willis_form
 
     ns, nr = sympy.symbols("Ns Nr", positive=True)
     ws, wr, wa = sympy.symbols("w_sun w_annulus w_arm")

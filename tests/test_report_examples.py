@@ -23,10 +23,10 @@ from gearlang.report.assemble import derivations  # noqa: E402
 from gearlang.report.assemble import merge  # noqa: E402
 from gearlang.report.json_out import report_json  # noqa: E402
 from gearlang.report.printing import float_text  # noqa: E402
-from gearlang.report.render_html import render_html  # noqa: E402
-from gearlang.report.render_latex import render_latex  # noqa: E402
-from gearlang.report.render_md import render_md  # noqa: E402
-from gearlang.report.render_text import render_text  # noqa: E402
+from gearlang.report.render.html import render_html  # noqa: E402
+from gearlang.report.render.latex import render_latex  # noqa: E402
+from gearlang.report.render.md import render_md  # noqa: E402
+from gearlang.report.render.text import render_text  # noqa: E402
 from report_golden import check_golden  # noqa: E402
 from test_report_json import SCHEMA  # noqa: E402
 from test_report_render import _check_latex_balanced  # noqa: E402

@@ -25,10 +25,10 @@ from gearlang.report.assemble import derivations, merge
 from gearlang.report.derivation import Derivation, Section
 from gearlang.report.names import Name, name_html, name_latex
 from gearlang.report.printing import prose_minus, report_path
-from gearlang.report.render_html import render_html
-from gearlang.report.render_latex import render_latex
-from gearlang.report.render_md import render_md
-from gearlang.report.render_text import render_text
+from gearlang.report.render.html import render_html
+from gearlang.report.render.latex import render_latex
+from gearlang.report.render.md import render_md
+from gearlang.report.render.text import render_text
 from gearlang.source import SourceFile
 from report_checks import chromium, measure, overfull, pdflatex, problems
 from report_golden import planetary

@@ -16,10 +16,10 @@ import sympy
 
 from gearlang.report.assemble import derivations
 from gearlang.report.derivation import Derivation, Section
-from gearlang.report.render_html import render_html
-from gearlang.report.render_latex import escape, render_latex
-from gearlang.report.render_md import render_md
-from gearlang.report.render_text import render_rich, render_text
+from gearlang.report.render.html import render_html
+from gearlang.report.render.latex import escape, render_latex
+from gearlang.report.render.md import render_md
+from gearlang.report.render.text import render_rich, render_text
 from report_golden import check_golden, planetary
 
 MML = "{http://www.w3.org/1998/Math/MathML}"

@@ -17,7 +17,7 @@ import gearlang.session
 from gearlang.analysis import api
 from gearlang import Session
 from gearlang.report import report
-from gearlang.session_reuse import Unmappable, offset_map, shape
+from gearlang.session.reuse import Unmappable, offset_map, shape
 from gearlang.source import SourceFile
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -189,7 +189,7 @@ def test_a_part_that_cannot_be_copied_is_analysed_again_not_an_error() -> None:
     analyses again (never a traceback, never the old object passed off as new)."""
     import threading
 
-    from gearlang.session_reuse import transplant
+    from gearlang.session.reuse import transplant
 
     class Holder:
         def __init__(self) -> None:
@@ -202,7 +202,7 @@ def test_a_part_that_cannot_be_copied_is_analysed_again_not_an_error() -> None:
 def test_model_parts_pair_by_name_not_by_place() -> None:
     """Two gears whose attribute spans differ in which attributes were written: each span
     is paired with the same attribute's span in the new model, never with its neighbour's."""
-    from gearlang.session_reuse import _pair
+    from gearlang.session.reuse import _pair
 
     old_text = "face_width 10mm teeth 20"
     new_text = "teeth 20 module 2mm"

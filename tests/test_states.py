@@ -129,9 +129,9 @@ def test_a_state_locking_the_blocks_input_is_an_error_of_that_block_only():
     assert len(locks) == 1 and locks[0].severity.value == "error"
     assert [(s.block, s.ratio is None, s.verdict) for s in result.train().states] == \
         [(1, False, "ratio"), (2, True, "locks")]
-    from gearlang.report.build_tables import states_section
+    from gearlang.report.sections.tables import states_section
     from gearlang.report.derivation import Derivation
-    from gearlang.report.render_text import render_text
+    from gearlang.report.render.text import render_text
 
     document = Derivation("t")
     document.add(states_section(result.train()))

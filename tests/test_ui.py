@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from gearlang.diagnostics_render import render_all
+from gearlang.diagnostics.render import render_all
 from gearlang.frontend import compile_file
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -122,7 +122,7 @@ def analyze_one(args: argparse.Namespace, name: str, fmt: str) -> Answer:
             answer.data = report_json(result, shown,
                                       diagnostics + extra if result is None else extra, train=train)
         elif fmt == "datasheet" and result is not None and not (train is not None and extra):
-            from gearlang.report.build_datasheet import datasheet_document
+            from gearlang.report.sections.datasheet import datasheet_document
 
             reportable = _reportable(result, train)
             answer.document = (datasheet_document(reportable, shown, train)
@@ -193,7 +193,7 @@ def _render(answers: list[Answer], fmt: str, to_terminal: bool) -> str | None:
         if answer.document is None:
             continue
         if fmt == "text" and to_terminal:
-            from gearlang.report.render_text import render_rich
+            from gearlang.report.render.text import render_rich
 
             texts.append(render_rich(answer.document))
         else:
@@ -203,7 +203,7 @@ def _render(answers: list[Answer], fmt: str, to_terminal: bool) -> str | None:
 
 def run(args: argparse.Namespace) -> int:
     """The `analyze` command; returns the exit status (the worst of the files')."""
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
 
     output = getattr(args, "output", None)
     colour = getattr(args, "color", "auto") or "auto"

@@ -28,7 +28,7 @@ if TYPE_CHECKING:  # gearlang.model loads sympy: not before the progress display
 
 def _render(diagnostics: list[Diagnostic], args: argparse.Namespace) -> None:
     """Diagnostics as text on stderr, and kept on `args.shown` for `--format json`."""
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
     args.__dict__.setdefault("shown", []).extend(diagnostics)
     if diagnostics:
         sys.stderr.write(render_all(diagnostics, use_colour(args.color)))

@@ -61,7 +61,7 @@ def _fails(checked: Checked, deny: list[str]) -> bool:
 def run_check(args: argparse.Namespace) -> int:
     """Check every file; exit 1 when any has errors (or warnings, with `--deny warnings`),
     3 when gearlang itself failed on one."""
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
 
     deny = list(getattr(args, "deny", None) or [])
     files, empty = spec_files(list(args.files))
@@ -95,7 +95,7 @@ def run_check(args: argparse.Namespace) -> int:
 
 def run_dump(args: argparse.Namespace) -> int:
     """The elaborated model in stable text (what tests/dumps/ hold)."""
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
 
     compilation = compile_input(args.file, include_paths(args))
     if len(compilation.diagnostics):

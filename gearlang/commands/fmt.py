@@ -67,7 +67,7 @@ def write_atomically(path: Path, text: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """The `fmt` command; returns the exit status."""
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
     from gearlang.syntax.format import format_source
 
     colour = use_colour(getattr(args, "color", "auto") or "auto")

@@ -58,7 +58,7 @@ from gearlang.report.diagrams import KINDS
 
 def run(args: argparse.Namespace) -> int:
     """The `plot` command: compile, analyse the pairs, write the figures."""
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
 
     colour = use_colour(getattr(args, "color", "auto") or "auto")
     target = _target(args)

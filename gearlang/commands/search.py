@@ -109,7 +109,7 @@ class _Bar:
 
 def run(args: argparse.Namespace) -> int:
     """The `search` command; returns the exit status."""
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
 
     colour = use_colour(getattr(args, "color", "auto") or "auto")
     fmt = getattr(args, "format", "text") or "text"
@@ -147,7 +147,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic], fmt: str,
             output: str | None, colour: bool) -> int:
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
     from gearlang.search.compile import SearchError, compile_problem
     from gearlang.search.output import text_table, to_csv, to_json, write_designs
     from gearlang.search.run import SchedulerUnreachable, search

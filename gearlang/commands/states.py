@@ -26,7 +26,7 @@ def add_arguments(sub: Any, add_common: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
     from gearlang.search.shift import ShiftError, combinations_json, combinations_text, shift_combinations
 
     colour = use_colour(getattr(args, "color", "auto") or "auto")

@@ -16,8 +16,8 @@ from lsprotocol import types
 from gearlang.lsp.index import Definition, Resolver, block_definitions, file_definitions
 from gearlang.semantics.imports import LoadedFile
 from gearlang.model import CHECK_NAMES, MEASURE_NAMES
-from gearlang.semantics.gears import GEAR_ATTRIBUTES, GEAR_FLAGS, SETTING_KEYS
-from gearlang.semantics.meshes import MESH_ATTRIBUTES
+from gearlang.semantics.mechanism.gears import GEAR_ATTRIBUTES, GEAR_FLAGS, SETTING_KEYS
+from gearlang.semantics.mechanism.meshes import MESH_ATTRIBUTES
 
 TOP_KEYWORDS = ("import", "param", "series", "tooth_system", "component", "train")
 STATEMENT_KEYWORDS = ("ground", "gear", "ring", "rack", "carrier", "shaft", "body", "revolute",

@@ -6,8 +6,8 @@ from __future__ import annotations
 from typing import Callable
 
 from gearlang.analysis.result import AnalysisResult, TrainAnalysis
-from gearlang.report import build_checks, build_datasheet, build_losses, build_tables
-from gearlang.report.build import (CONVENTION, closure_section, graph_section, mobility_section,
+from gearlang.report.sections import checks as build_checks, datasheet as build_datasheet, losses as build_losses, tables as build_tables
+from gearlang.report.sections.train import (CONVENTION, closure_section, graph_section, mobility_section,
                                    ratios_section, solution_section, symbol_names)
 from gearlang.report.derivation import Derivation, Section
 from gearlang.report.printing import report_path
@@ -30,7 +30,7 @@ def report_figures(ta: TrainAnalysis) -> list[tuple[str, str]]:
 
 def renderer(fmt: str) -> Callable[[Derivation], str]:
     """The render function of a format name."""
-    from gearlang.report import render_html, render_latex, render_md, render_text
+    from gearlang.report.render import html as render_html, latex as render_latex, md as render_md, text as render_text
 
     return {"text": render_text.render_text, "md": render_md.render_md,
             "latex": render_latex.render_latex, "html": render_html.render_html,

@@ -2,7 +2,7 @@
 
 A step is prose, a sympy relation with the seed's equation number ("Eq. 1.23c") and the
 spans it came from, or a table whose cells are sympy objects or text. The builders
-(`gearlang.report.build`) turn an `AnalysisResult` into a `Derivation`; the renderers
+(`gearlang.report.sections.train`) turn an `AnalysisResult` into a `Derivation`; the renderers
 (text, Markdown, LaTeX, HTML) only lay it out, so every format shows the same numbers.
 """
 

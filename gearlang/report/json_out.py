@@ -15,7 +15,7 @@ from gearlang._version import __version__
 from gearlang.analysis.result import AnalysisResult, Ratio, TrainAnalysis, torque_symbol
 from gearlang.diagnostics import Diagnostic
 from gearlang.report.printing import as_expr, numeric
-from gearlang.report.build_datasheet import datasheet_json
+from gearlang.report.sections.datasheet import datasheet_json
 from gearlang.units import to_deg, to_mm, to_rpm
 
 JSON_VERSION = 1

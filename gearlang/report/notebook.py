@@ -55,15 +55,15 @@ def _derivation(obj: AnalysisResult | TrainAnalysis) -> Derivation:
 
 def _report(document: Derivation, mime: str) -> str | None:
     if mime == HTML:
-        from gearlang.report.render_html import render_html
+        from gearlang.report.render.html import render_html
 
         return fragment(render_html(document))
     if mime == MARKDOWN:
-        from gearlang.report.render_md import render_md
+        from gearlang.report.render.md import render_md
 
         return render_md(document)
     if mime == LATEX:
-        from gearlang.report.render_latex import render_latex
+        from gearlang.report.render.latex import render_latex
 
         page = render_latex(document)
         body = page.split(r"\maketitle", 1)[-1].rsplit(r"\end{document}", 1)[0]
@@ -95,7 +95,7 @@ def scoped(css: str, scope: str) -> str:
 
 
 def _diagnostics(result: AnalysisResult, mime: str) -> str | None:
-    from gearlang.diagnostics_render import render_all
+    from gearlang.diagnostics.render import render_all
 
     text = render_all(result.diagnostics, False)
     if mime == HTML:
@@ -160,7 +160,7 @@ def _model(model: Model, mime: str) -> str | None:
             out.append("</table>")
         return "\n".join(out) + "</div>\n"
     if mime == LATEX:
-        from gearlang.report.render_latex import escape
+        from gearlang.report.render.latex import escape
 
         out = []
         for train in model.trains:

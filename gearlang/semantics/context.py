@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from gearlang.diagnostics import Diagnostics, Label, did_you_mean, error
 from gearlang.semantics.expressions import Value
-from gearlang.semantics.gears import Settings
+from gearlang.semantics.mechanism.gears import Settings
 from gearlang.semantics.scope import FileScope
 from gearlang.source import Span
 from gearlang.syntax import ast

@@ -17,11 +17,11 @@ from gearlang.limits import Limits, current
 from gearlang.diagnostics import Diagnostics, InstanceDiagnostics, Label, did_you_mean, error
 from gearlang.semantics.components import bind_arguments, declare_ports
 from gearlang.semantics.context import Context, Member
-from gearlang.semantics.drafts import Accumulator, BodyDraft, GearDraft
+from gearlang.semantics.mechanism.drafts import Accumulator, BodyDraft, GearDraft
 from gearlang.semantics.expressions import Evaluator, Value, expect_kind, poison
-from gearlang.semantics.gears import GearBuilder, Setting, Settings
-from gearlang.semantics.hands import infer_hands
-from gearlang.semantics.meshes import build_analysis, build_mesh
+from gearlang.semantics.mechanism.gears import GearBuilder, Setting, Settings
+from gearlang.semantics.mechanism.hands import infer_hands
+from gearlang.semantics.mechanism.meshes import build_analysis, build_mesh
 from gearlang.semantics.requirements import RequirementBuilder
 from gearlang.semantics.domains import build_domain
 from gearlang.semantics.search import build_search

@@ -33,7 +33,7 @@ from typing import Iterator
 from hypothesis import HealthCheck, settings
 
 from gearlang.diagnostics import Diagnostic, GearlangError, Severity
-from gearlang.diagnostics_render import render_all
+from gearlang.diagnostics.render import render_all
 from gearlang.frontend import Compilation, compile_text
 
 CASE_SECONDS = 5.0            # the per-case budget of issue 6 (benchmarks/fuzz.py measures it)

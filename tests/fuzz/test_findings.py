@@ -35,7 +35,7 @@ def test_huge_exponent_literal(literal: str) -> None:
 
 
 def test_log_zero_module() -> None:
-    """H2: `module log(0)*1mm` compared zoo <= 0 (TypeError in semantics/gears.py)."""
+    """H2: `module log(0)*1mm` compared zoo <= 0 (TypeError in semantics/mechanism/gears.py)."""
     assert _codes("train t { ground f\n module log(0)*1mm\n gear a (teeth = 20)\n revolute a -> f }")
 
 

@@ -21,7 +21,7 @@ from gearlang.semantics.expressions import Evaluator, expect_kind
 from gearlang.syntax import ast
 
 if TYPE_CHECKING:
-    from gearlang.semantics.gears import GearBuilder
+    from gearlang.semantics.mechanism.gears import GearBuilder
 
 WORM_ATTRIBUTES = ("starts", "diameter_factor", "lead_angle", "hand", "module", "diametral_pitch",
                    "pressure_angle", "face_width", "tooth_system")

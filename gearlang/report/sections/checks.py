@@ -13,7 +13,7 @@ from typing import Any, Iterable
 import sympy
 
 from gearlang.analysis.result import TrainAnalysis
-from gearlang.report.build import code, eq
+from gearlang.report.sections.train import code, eq
 from gearlang.report.derivation import Cell, Section
 from gearlang.report.names import Name
 from gearlang.report.printing import as_expr, numeric, report_path

@@ -9,7 +9,7 @@ types. A session answers from caches keyed by what the answer depends on, never 
   hash, how its imports resolved) and the loader's own findings, so an edit to any imported
   file, saved or in an unsaved buffer, changes the answer;
 - an `AnalysisResult` by the same fingerprint, and the analysis proper by the model's
-  content, spans aside (gearlang.session_reuse): an edit to a comment or to whitespace
+  content, spans aside (gearlang.session.reuse): an edit to a comment or to whitespace
   elaborates to the same content, and the analysis is moved onto the new spans, not made
   again.
 
@@ -34,7 +34,7 @@ from gearlang.diagnostics import Diagnostic, Diagnostics, GearlangError
 from gearlang.frontend import Compilation, compile_loaded, looks_like_text
 from gearlang.limits import current
 from gearlang.semantics.imports import LoadedFile, Loader
-from gearlang.session_reuse import Unmappable, shape, transplant
+from gearlang.session.reuse import Unmappable, shape, transplant
 from gearlang.source import SourceFile
 from gearlang.model import Train
 from gearlang.syntax import ast

@@ -9,7 +9,7 @@ from typing import Any
 import sympy
 
 from gearlang.analysis.result import TrainAnalysis
-from gearlang.report.build import asked, code
+from gearlang.report.sections.train import asked, code
 from gearlang.report.derivation import Cell, Section
 from gearlang.report.printing import numeric
 from gearlang.exact import as_expr

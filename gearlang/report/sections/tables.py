@@ -8,7 +8,7 @@ import sympy
 from gearlang.analysis.result import (InstantCenter, StateResult, TrainAnalysis, speed_symbol,
                                       torque_symbol)
 from gearlang.model import BodyKind, ShiftKind
-from gearlang.report.build import asked, base_body, code, eq, names
+from gearlang.report.sections.train import asked, base_body, code, eq, names
 from gearlang.report.derivation import Section
 from gearlang.report.printing import as_expr, numeric
 from gearlang.units import to_mm, to_rpm

@@ -7,10 +7,10 @@ import sympy
 from gearlang import model as m
 from gearlang.diagnostics import Label, did_you_mean, error
 from gearlang.semantics.context import Context, Member
-from gearlang.semantics.drafts import Accumulator, Reporting
+from gearlang.semantics.mechanism.drafts import Accumulator, Reporting
 from gearlang.semantics.expressions import Evaluator, Value, expect_kind
-from gearlang.semantics.gears import word
-from gearlang.semantics.worms import worm_mesh_kind
+from gearlang.semantics.mechanism.gears import word
+from gearlang.semantics.mechanism.worms import worm_mesh_kind
 from gearlang.syntax import ast
 
 MESH_ATTRIBUTES = ("kind", "backlash", "center_distance", "shaft_angle", "wave_generator",
@@ -74,7 +74,7 @@ def build_mesh(el: Reporting, ctx: Context, s: ast.MeshStmt, evaluate: Evaluator
                 attrs["kind"].value.span,  # type: ignore[union-attr]
                 help=did_you_mean(text or "", [k.value for k in m.MeshKind])
                 or "kinds: " + ", ".join(k.value for k in m.MeshKind)))
-    if given is m.MeshKind.WORM or m.GearKind.WORM in kinds:   # semantics/worms.py
+    if given is m.MeshKind.WORM or m.GearKind.WORM in kinds:   # semantics/mechanism/worms.py
         kind = worm_mesh_kind(el.diagnostics, s, (a[1], b[1]), given,
                               attrs["kind"].value if "kind" in attrs else None)
         if kind is None:

@@ -86,7 +86,7 @@ class GearBuilder:
 
     def build(self, decl: ast.GearDecl, name: str, body: str, noncircular_mesh: bool) -> Gear:
         if decl.kind.text == "worm":
-            from gearlang.semantics.worms import build_worm
+            from gearlang.semantics.mechanism.worms import build_worm
             return build_worm(self, decl, name, body)
         kind = {"gear": GearKind.EXTERNAL, "ring": GearKind.INTERNAL, "rack": GearKind.RACK}[decl.kind.text]
         attrs: dict[str, ast.Attr] = {}

@@ -20,7 +20,7 @@ from enum import Enum
 import sympy
 
 from gearlang.display import Displayable
-from gearlang.model_dump import dump_train
+from gearlang.model.dump import dump_train
 from gearlang.source import Span
 
 
