@@ -3,18 +3,17 @@
 For every example, every stdlib component (in an example that uses it, or else in its
 documented example), and a helical rack and a bevel pair (no example has either), the
 generated script runs under the venv's python and each body must match `build_parts`
-(the suite runs SAMPLE, one case of each kind of body; benchmarks/sweeps/test_cad_sweeps.py
-runs every case):
-the same names in the same order, volume to 1e-6 relative, and bounding box and centre of
-mass to 1e-6 mm (so that a misplaced body cannot pass on its volume), at input angle 0
-and at a nonzero angle that moves planets round, slides racks and turns bevels.
+(the suite runs SAMPLE; benchmarks/sweeps/test_cad_sweeps.py runs every case): the same
+names in the same order, volume to VOLUME_REL, and bounding box and centre of mass to
+PLACE_MM (so that a misplaced or misphased body cannot pass on its volume), at input
+angle 0 and at a nonzero angle that moves planets round, slides racks and turns bevels.
 """
 
 from __future__ import annotations
 
+import ast as python_ast
 import inspect
 import json
-import math
 import os
 import re
 import subprocess
@@ -37,8 +36,13 @@ from gearlang.frontend import compile_text  # noqa: E402
 pytestmark = pytest.mark.cad
 ROOT = Path(__file__).resolve().parent.parent
 ANGLE = 0.37   # rad: not a multiple of any pitch, so every body has moved off its rest pose
-VOLUME_REL = 1e-6
-PLACE_MM = 1e-6
+# OCCT's volume integration (Gauss points per face) gives two exact descriptions of one
+# solid volumes up to ~1.5e-6 apart: the readable script's flank is a cubic spline through
+# 40 points of the involute, gearlang's a refit degree-7 one; their sections' areas (dense
+# polygons) agree to 4e-9, and the bounding boxes, which a misplaced tooth moves, to 1e-8 mm;
+# the centre of mass, integrated alike, of a compound body (hub and gears fused) to 4e-6 mm
+VOLUME_REL = 1e-5
+PLACE_MM = 1e-5
 
 # examples the CAD diagnostics refuse (mapping.cad_diagnostics, refusals.layout_diagnostics:
 # what both `gearlang cad` and `gearlang codegen` refuse), with the reason;
@@ -70,6 +74,24 @@ train bevel_compound {
 """
 
 
+# a small helical pair (12 and 17 teeth, module 1 mm, 6 mm face): the suite's helical case;
+# the 12-tooth pinion is undercut, so its fillet table is the trimmed one
+SMALL_HELICAL = """
+train small_helical {
+    module 1mm
+    helix 20deg
+    face_width 6mm
+    ground frame
+    gear pinion (teeth = 12, hand = right)
+    gear wheel (teeth = 17, hand = left)
+    revolute pinion -> frame
+    revolute wheel -> frame
+    mesh pinion -- wheel
+    analyze { input pinion output wheel }
+}
+"""
+
+
 def _component_example(path: Path) -> str:
     """A train holding the stdlib component's `// example:` line (as tests/test_stdlib.py)."""
     example = next(line for line in path.read_text().splitlines() if line.startswith("// example:"))
@@ -78,12 +100,12 @@ def _component_example(path: Path) -> str:
             f"  module 2mm\n  ground frame\n  {example.removeprefix('// example:').strip()}\n}}\n")
 
 
-SAMPLE = ("examples/seed/planetary.gear", "examples/seed/noncircular.gear",
-          "helical_rack", "bevel_compound")
-"""The cases the suite rebuilds: a planetary (sun, carrier with pins, planets, ring), a
-noncircular pair, a helical rack and a bevel pair on a compound body. The strain wave drive
-(its script rebuilds the deformed flexspline: a minute of CPU) is rebuilt with every other
-case by benchmarks/sweeps/test_cad_sweeps.py, and its solids by tests/test_cad_harmonic.py."""
+SAMPLE = ("examples/seed/planetary.gear", "small_helical")
+"""The cases the suite rebuilds: the seed planetary (spur sun and planets, an internal
+ring, a carrier with pins) and a small helical pair (twisted extrusions; the seed helical
+pair, four times the faces, is in the sweep), both readable scripts. Every other case (compound bodies, shafts, the eight-speed automatic, and the
+trains that still get the pasted script: noncircular, strain wave, rack, bevel) is
+rebuilt by benchmarks/sweeps/test_cad_sweeps.py."""
 
 
 def _cases(sample: bool = False) -> list:
@@ -106,7 +128,8 @@ def _cases(sample: bool = False) -> list:
             cases.append(pytest.param(name, _component_example(path), id=f"{name}[its example]"))
             continue
         cases.append(pytest.param(name, "", id=f"{name}[{tag}]", marks=pytest.mark.skip(reason=skip)))
-    cases += [pytest.param("helical_rack", HELICAL_RACK, id="inline-helical-rack"),
+    cases += [pytest.param("small_helical", SMALL_HELICAL, id="inline-small-helical"),
+              pytest.param("helical_rack", HELICAL_RACK, id="inline-helical-rack"),
               pytest.param("bevel_compound", BEVEL_COMPOUND, id="inline-bevel-75deg-compound")]
     return cases
 
@@ -129,24 +152,41 @@ def measure(shape: object) -> dict[str, object]:
 
 
 # One process runs every generated script (build123d takes seconds to import), reading
-# their paths from stdin as they are written, building each at the angles given and
-# writing the measures (or the traceback) next to it, while the tests build the
-# reference solids here: two cores, two builds at once.
+# requests from stdin as the scripts are written: build each at the angles given (rad;
+# a readable script takes degrees) and write the measures (or the traceback) next to it,
+# while the tests build the reference solids here: two cores, two builds at once. A
+# request may first turn one gear of one body by some degrees in the script's BODIES
+# (the negative control: the solids themselves are not rebuilt).
 _DRIVER = inspect.getsource(measure) + '''
-import json, os, runpy, sys, traceback
+import json, math, os, runpy, sys, traceback
+namespaces = {}
 for line in sys.stdin:
-    path = line.rstrip("\\n")
+    request = json.loads(line)
+    path, out = request["path"], request.get("out", request["path"])
     try:
-        script = runpy.run_path(path, run_name="generated")
+        if path not in namespaces:
+            namespaces[path] = runpy.run_path(path, run_name="generated")
+        script = namespaces[path]
         leaked = sorted(m for m in sys.modules if m.split(".")[0] == "gearlang")
         assert not leaked, f"the script imported {leaked}"
-        result = {a: [[p.name, measure(p.shape)] for p in script["build_parts"](float(a))]
-                  for a in sys.argv[1:]}
+        readable = "Millimetres and degrees" in (script.get("__doc__") or "")
+        bodies = script["BODIES"]
+        if request.get("turn"):
+            body, gear, degrees = request["turn"]
+            right = bodies[body]["gears"][gear]
+            bodies[body]["gears"][gear] = (right[0], right[1] + degrees)
+        result = {}
+        for a in sys.argv[1:]:
+            parts = script["build_parts"](math.degrees(float(a)) if readable else float(a))
+            result[a] = [[p.label, measure(p.wrapped)] if readable else [p.name, measure(p.shape)]
+                         for p in parts]
+        if request.get("turn"):
+            bodies[body]["gears"][gear] = right
     except Exception:
         result = {"error": traceback.format_exc()}
-    with open(path + ".part", "w") as handle:
+    with open(out + ".part", "w") as handle:
         json.dump(result, handle)
-    os.replace(path + ".part", path + ".json")
+    os.replace(out + ".part", out + ".json")
 '''
 ANGLES = ["0.0", repr(ANGLE)]
 
@@ -164,9 +204,20 @@ class Scripts:
         """Write the script of `layout` and queue it; returns its path."""
         script = self.folder / f"model{len(list(self.folder.glob('model*.py')))}.py"
         script.write_text(write_script(layout), encoding="utf-8")
-        self.process.stdin.write(f"{script}\n")
-        self.process.stdin.flush()
+        self._request({"path": str(script)})
         return script
+
+    def turned(self, script: Path, body: str, gear: str, degrees: float) -> Path:
+        """Queue `script` (already run) again with gear `gear` of body `body` turned by
+        `degrees` in its BODIES (its solids not rebuilt); returns where the measures go."""
+        out = script.with_name(f"{script.stem}_turned{len(list(self.folder.glob('*_turned*')))}.py")
+        self._request({"path": str(script), "out": str(out), "turn": [body, gear, degrees]})
+        out.touch()   # counted by the next name
+        return out
+
+    def _request(self, request: dict) -> None:
+        self.process.stdin.write(json.dumps(request) + "\n")
+        self.process.stdin.flush()
 
     def add(self, name: str, source: str) -> None:
         """Every train of a case: laid out here, its script queued."""
@@ -236,15 +287,24 @@ def worst_differences(ours: list, theirs: list) -> tuple[float, float]:
     return volume, place
 
 
+_REFERENCES: dict[int, dict[str, list]] = {}
+
+
+def reference(layout: object) -> dict[str, list]:
+    """`build_parts`' measures of `layout` at ANGLES (built once per layout)."""
+    if id(layout) not in _REFERENCES:
+        cache = SolidCache()
+        _REFERENCES[id(layout)] = {a: [[p.name, measure(p.shape)] for p in build_parts(layout, float(a), cache)]
+                                   for a in ANGLES}
+    return _REFERENCES[id(layout)]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name, source", _cases(sample=True))
 def test_script_rebuilds_every_body(name: str, source: str, scripts: Scripts) -> None:
     """The script's bodies against build_parts', at input angle 0 and at ANGLE."""
     for layout, script in scripts.layouts[name]:
-        cache = SolidCache()
-        ours = {a: [[p.name, measure(p.shape)] for p in build_parts(layout, float(a), cache)]
-                for a in ANGLES}
-        theirs = scripts.result(script)
+        ours, theirs = reference(layout), scripts.result(script)
         for a in ANGLES:
             volume, place = worst_differences(ours[a], theirs[a])
             assert volume <= VOLUME_REL, (layout.train.name, a, volume)
@@ -252,19 +312,20 @@ def test_script_rebuilds_every_body(name: str, source: str, scripts: Scripts) ->
 
 
 def test_a_misphased_gear_is_caught(scripts: Scripts) -> None:
-    """Negative control: a script written with one gear turned a tenth of a pitch has the
-    same volumes and the same centres of mass (gears are symmetric), and is still caught,
-    by the bounding box."""
-    model = _compile((ROOT / "examples" / "seed" / "three_link.gear").read_text())
-    layout = prepare(model, model.trains[0])
-    body = layout.bodies["g3"]
-    right = body.phase["g3"]
-    body.phase["g3"] = right + 0.1 * 2 * math.pi / layout.specs["g3"].teeth
-    script = scripts.submit(layout)
-    body.phase["g3"] = right
-    ours = [[p.name, measure(p.shape)] for p in build_parts(layout)]
-    volume, place = worst_differences(ours, scripts.result(script)["0.0"])
-    assert volume <= VOLUME_REL and place > 1e3 * PLACE_MM
+    """Negative control: the planetary's script with one planet turned a tenth of a pitch
+    in BODIES has the same volumes and centres of mass (gears are symmetric) and is still
+    caught, by the bounding box; turned a whole pitch it matches again."""
+    name = "examples/seed/planetary.gear"
+    if name not in scripts.layouts:
+        scripts.add(name, (ROOT / name).read_text())
+    (layout, script), = scripts.layouts[name]
+    pitch = 360 / layout.specs["planet"].teeth
+    tenth = scripts.result(scripts.turned(script, "planet[2]", "planet", pitch / 10))
+    whole = scripts.result(scripts.turned(script, "planet[2]", "planet", pitch))
+    volume, place = worst_differences(reference(layout)["0.0"], tenth["0.0"])
+    assert volume <= VOLUME_REL and place > 100 * PLACE_MM, (volume, place)
+    volume, place = worst_differences(reference(layout)["0.0"], whole["0.0"])
+    assert volume <= VOLUME_REL and place <= PLACE_MM, (volume, place)
 
 
 CROSSED = """train crossed { module 1mm ground f
@@ -276,23 +337,23 @@ CROSSED = """train crossed { module 1mm ground f
 """
 
 
-def test_codegen_refuses_a_mesh_cad_does_not_build(tmp_path: Path) -> None:
+def test_codegen_refuses_a_mesh_cad_does_not_build(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """With every example built, a crossed-helical pair keeps the refusal path covered:
-    located diagnostic, exit 1, no script written."""
+    located diagnostic, exit 1, no script written (in this process: the command line
+    itself is tests/test_cli_conventions.py's)."""
+    from gearlang import cli
     spec = tmp_path / "crossed.gear"
     spec.write_text(CROSSED, encoding="utf-8")
     out = tmp_path / "model.py"
-    done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", str(spec), "-o", str(out)],
-                          capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 1 and not out.exists(), done.stderr
-    assert "error[cad-unsupported-mesh]" in done.stderr and "crossed.gear:6:5" in done.stderr
-    assert "Traceback" not in done.stderr
+    assert cli.main(["codegen", str(spec), "-o", str(out)]) == 1 and not out.exists()
+    err = capsys.readouterr().err
+    assert "error[cad-unsupported-mesh]" in err and "crossed.gear:6:5" in err, err
+    assert "Traceback" not in err
     for path, code in sorted(REFUSED.items()):   # examples refused, if any again
         model = _compile((ROOT / path).read_text())
         assert all(set(_errors(cad_diagnostics(train))) == {code} for train in model.trains)
-        done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", path, "-o", str(out)],
-                              capture_output=True, text=True, cwd=ROOT)
-        assert done.returncode == 1 and code in done.stderr and not out.exists()
+        assert cli.main(["codegen", str(ROOT / path), "-o", str(out)]) == 1 and not out.exists()
+        assert code in capsys.readouterr().err
 
 
 def _codegen(path: str, out: Path, seed: str) -> str:
@@ -312,42 +373,30 @@ def planetary_script(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def test_script_is_standalone_readable_and_deterministic(planetary_script: Path, tmp_path: Path) -> None:
-    """Parameters first (one GearSpec per gear, one record per body, the carrier's plate and
-    pins as numbers), no gearlang import, the same bytes whatever the hash seed."""
+    """The readable script: the same bytes whatever the hash seed; only math, sys,
+    argparse and build123d imported; parameters first (each gear's tooth data and profile
+    numbers, each body's axis, ratio, phases and cylinders), then one function per kind of
+    solid, the involute as its equation; a few hundred lines, none of gearlang's code."""
     text = planetary_script.read_text(encoding="utf-8")
-    assert text == _codegen("examples/seed/planetary.gear", tmp_path / "again.py", "2024")
-    assert not re.search(r"^\s*(from|import) gearlang", text, re.M)
-    head = text[:text.index("# ---- spec")]
-    for needle in ("TRAIN = 'egt'", "INPUT = 'sun'", "ANGLE = 0.0", "'sun': dict(module=2.0, teeth=30",
-                   "'arm': dict(body='arm', kind='carrier'", "plate=(", "pin_angles=(",
-                   "orbit=('arm', 51.0, 0.0)", "def build_parts(angle: float = ANGLE)"):
-        assert needle in head, needle
-    assert text.index("BODIES = {") < text.index("def build_parts") < text.index("class GearSpec")
-
-
-@pytest.mark.slow
-def test_running_the_script_writes_the_step_cad_writes(planetary_script: Path, tmp_path: Path) -> None:
-    """`python model.py out.step --at 10deg` as a user runs it: it prints every body's
-    volume and writes the STEP `gearlang cad --at 10deg` writes, face for face (apart from
-    the time stamp and the order OCCT writes the colour styles in)."""
-    run = subprocess.run([sys.executable, str(planetary_script), str(tmp_path / "script.step"),
-                          "--at", "10deg"], capture_output=True, text=True, cwd=tmp_path)
-    assert run.returncode == 0, run.stderr
-    names = re.findall(r"^(\S+): volume [\d.]+ mm\^3$", run.stdout, re.M)
-    assert names == ["sun", "arm", "planet[1]", "planet[2]", "planet[3]", "annulus"]
-    cad = subprocess.run([sys.executable, "-m", "gearlang", "cad", "examples/seed/planetary.gear",
-                          "--at", "10deg", "-o", str(tmp_path / "cad.step")],
-                         capture_output=True, text=True, cwd=ROOT)
-    assert cad.returncode == 0, cad.stderr
-    assert _geometry(tmp_path / "script.step") == _geometry(tmp_path / "cad.step")
-
-
-def _geometry(step: Path) -> tuple[list[str], list[str]]:
-    """The STEP's lines before the colour styles, without FILE_NAME (it holds the time), and
-    its colours as a sorted list (OCCT writes the styles in an address-keyed order)."""
-    lines = [line for line in step.read_text(errors="replace").splitlines() if not line.startswith("FILE_NAME")]
-    tail = next(i for i, line in enumerate(lines) if "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION" in line)
-    return lines[:tail], sorted(line.split("=", 1)[1] for line in lines[tail:] if "COLOUR_RGB" in line)
+    assert text == _codegen("examples/seed/planetary.gear", tmp_path / "model.py", "2024")
+    tree = python_ast.parse(text)
+    imported = {alias.name.split(".")[0] for node in python_ast.walk(tree)
+                if isinstance(node, python_ast.Import) for alias in node.names}
+    imported |= {node.module.split(".")[0] for node in python_ast.walk(tree)
+                 if isinstance(node, python_ast.ImportFrom) and node.module}
+    assert imported == {"math", "sys", "argparse", "build123d"}, imported
+    functions = [node.name for node in tree.body if isinstance(node, python_ast.FunctionDef)]
+    assert functions == ["involute", "half_space", "tooth_space", "outline", "section", "spur_gear",
+                         "helical_gear", "cylinder", "carrier", "gear_solid", "pose", "body_solid",
+                         "build_parts", "main"]
+    assert not [node for node in tree.body if isinstance(node, python_ast.ClassDef)]
+    for needle in ("TRAIN = 'egt'", "ANGLE = 0.0", "'sun': dict(\n        teeth=30, module=2.0",
+                   "pressure_angle=20.0", "base_radius=28.1907786236", "rim_radius=80.5",
+                   "('sun', 'planet'): 51.0", "'arm': dict(colour=", "plate=(", "pins=[(51.0, 0.0), (51.0, 120.0)",
+                   "orbit=('arm', 51.0, 0.0)", "rb * (math.cos(phi) + sense * t * math.sin(phi))"):
+        assert needle in text, needle
+    assert text.index("GEARS = {") < text.index("BODIES = {") < text.index("def involute")
+    assert len(text.splitlines()) < 400
 
 
 @pytest.mark.parametrize("path", sorted(REFUSED_COMPONENTS))

@@ -1,7 +1,8 @@
 """CAD sweeps moved out of the test suite for its time budget; each suite module keeps a
 representative sample (named where it lives), these run every case:
 
-- every codegen case rebuilt body for body (tests/test_cad_codegen.py keeps SAMPLE);
+- every codegen case rebuilt body for body (tests/test_cad_codegen.py keeps SAMPLE), and
+  the seed planetary's script run as a user runs it, writing a STEP;
 - every example's solids valid and every example exported to STEP by `gearlang cad`
   (tests/test_cad_examples.py keeps SAMPLE);
 - the bevel differential's full mesh check (tests/test_cad_bevel.py keeps one pair and the
@@ -20,6 +21,8 @@ from __future__ import annotations
 import copy
 import math
 import random
+import re
+import subprocess
 import sys
 from pathlib import Path
 
@@ -58,6 +61,29 @@ def test_script_rebuilds_every_body(name: str, source: str, scripts: test_cad_co
             volume, place = test_cad_codegen.worst_differences(ours[a], theirs[a])
             assert volume <= test_cad_codegen.VOLUME_REL, (layout.train.name, a, volume)
             assert place <= test_cad_codegen.PLACE_MM, (layout.train.name, a, place)
+
+
+def test_the_planetary_script_run_as_a_user_writes_a_step(tmp_path: Path) -> None:
+    """`python planetary.py out.step --at 10` as a user runs it: it prints each body's
+    volume, those of `gearlang cad --at 10deg`'s solids, and the STEP it writes reads back
+    (build123d's import_step) as the same six solids."""
+    from build123d import import_step
+    script = tmp_path / "planetary.py"
+    assert cli.main(["codegen", str(ROOT / "examples/seed/planetary.gear"), "-o", str(script)]) == 0
+    run = subprocess.run([sys.executable, str(script), str(tmp_path / "out.step"), "--at", "10"],
+                         capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    printed = dict(re.findall(r"^(\S+): volume ([\d.]+) mm\^3$", run.stdout, re.M))
+    model = test_cad_codegen._compile((ROOT / "examples/seed/planetary.gear").read_text())
+    layout = test_cad_codegen.prepare(model, model.trains[0])
+    ours = {p.name: test_cad_codegen.measure(p.shape)["volume"] for p in build_parts(layout, math.radians(10))}
+    assert list(printed) == list(ours) == ["sun", "arm", "planet[1]", "planet[2]", "planet[3]", "annulus"]
+    for name, volume in ours.items():
+        assert abs(float(printed[name]) - volume) <= test_cad_codegen.VOLUME_REL * volume, name
+    read = sorted(solid.volume for solid in import_step(tmp_path / "out.step").solids())
+    assert len(read) == 6
+    for a, b in zip(read, sorted(ours.values())):
+        assert abs(a - b) <= test_cad_codegen.VOLUME_REL * b
 
 
 @pytest.mark.parametrize("path", test_cad_examples.FILES, ids=test_cad_examples.ids(test_cad_examples.FILES))

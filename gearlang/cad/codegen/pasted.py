@@ -367,7 +367,7 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
     return re.sub(r"\{\n\}", "{}", "\n".join(lines + ["}"]))
 
 
-def write_script(layout: Layout, angle: float = 0.0) -> str:
+def pasted_script(layout: Layout, angle: float = 0.0) -> str:
     """The script's text for `layout`, posed by default at input angle `angle` (rad)."""
     name = layout.train.name
     head = [
@@ -396,4 +396,4 @@ def write_script(layout: Layout, angle: float = 0.0) -> str:
             + "\n".join(library) + "\n" + library_source() + _MAIN)
 
 
-__all__ = ["library_source", "parameters", "write_script"]
+__all__ = ["library_source", "parameters", "pasted_script"]

@@ -1,0 +1,25 @@
+"""`gearlang codegen`: a standalone build123d script that rebuilds what `gearlang cad` builds.
+
+A train of spur and helical gears (external and internal) on bodies, carriers and shafts
+gets the readable script (`readable`: parameters, then one plain build123d function per
+kind of solid, the involute written as its equation); any other train (racks, bevel
+gears, noncircular gears, a strain wave drive, herringbones) still gets the script that
+carries gearlang's own CAD code (`pasted`), until those kinds have readable functions.
+"""
+
+from __future__ import annotations
+
+from gearlang.cad.codegen.pasted import pasted_script
+from gearlang.cad.codegen.readable import readable_script, supported
+from gearlang.cad.layout.placement import Layout
+
+
+def write_script(layout: Layout, angle: float = 0.0, stem: str = "model") -> str:
+    """The script's text for `layout`, posed by default at input angle `angle` (rad);
+    `stem` is the file name its usage line shows."""
+    if supported(layout):
+        return readable_script(layout, angle, stem)
+    return pasted_script(layout, angle)
+
+
+__all__ = ["write_script"]
