@@ -36,11 +36,11 @@ from gearlang.frontend import compile_text  # noqa: E402
 pytestmark = pytest.mark.cad
 ROOT = Path(__file__).resolve().parent.parent
 ANGLE = 0.37   # rad: not a multiple of any pitch, so every body has moved off its rest pose
-# OCCT's volume integration (Gauss points per face) gives two exact descriptions of one
-# solid volumes up to ~1.5e-6 apart: the readable script's flank is a cubic spline through
-# 40 points of the involute, gearlang's a refit degree-7 one; their sections' areas (dense
-# polygons) agree to 4e-9, and the bounding boxes, which a misplaced tooth moves, to 1e-8 mm;
-# the centre of mass, integrated alike, of a compound body (hub and gears fused) to 4e-6 mm
+# The readable script's solids are not gearlang's B-rep: its flank is a cubic spline through
+# 40 points of the involute, gearlang's a refit degree-7 one. Measured on every spur
+# example: the sections' areas (dense polygons) agree to 4e-9, OCCT's volumes to 6e-6
+# (its Gauss integration of the cubic pieces), bounding boxes, which a misplaced tooth
+# moves, to 1e-8 mm, the centre of mass of a compound body (hub and gears fused) to 4e-6 mm.
 VOLUME_REL = 1e-5
 PLACE_MM = 1e-5
 
@@ -74,15 +74,14 @@ train bevel_compound {
 """
 
 
-# a small helical pair (12 and 17 teeth, module 1 mm, 6 mm face): the suite's helical case;
-# the 12-tooth pinion is undercut, so its fillet table is the trimmed one
+# a small helical pair (16 and 17 teeth, module 1 mm, 6 mm face), built with the pasted script
 SMALL_HELICAL = """
 train small_helical {
     module 1mm
     helix 20deg
     face_width 6mm
     ground frame
-    gear pinion (teeth = 12, hand = right)
+    gear pinion (teeth = 16, hand = right)
     gear wheel (teeth = 17, hand = left)
     revolute pinion -> frame
     revolute wheel -> frame
@@ -100,10 +99,9 @@ def _component_example(path: Path) -> str:
             f"  module 2mm\n  ground frame\n  {example.removeprefix('// example:').strip()}\n}}\n")
 
 
-SAMPLE = ("examples/seed/planetary.gear", "small_helical")
+SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear")
 """The cases the suite rebuilds: the seed planetary (spur sun and planets, an internal
-ring, a carrier with pins) and a small helical pair (twisted extrusions; the seed helical
-pair, four times the faces, is in the sweep), both readable scripts. Every other case (compound bodies, shafts, the eight-speed automatic, and the
+ring, a carrier with pins) and the seed three-link pair, both readable scripts. Every other case (compound bodies, shafts, the eight-speed automatic, and the
 trains that still get the pasted script: noncircular, strain wave, rack, bevel) is
 rebuilt by benchmarks/sweeps/test_cad_sweeps.py."""
 
@@ -328,6 +326,19 @@ def test_a_misphased_gear_is_caught(scripts: Scripts) -> None:
     assert volume <= VOLUME_REL and place <= PLACE_MM, (volume, place)
 
 
+def test_a_helical_train_gets_the_pasted_script() -> None:
+    """build123d's twisted extrusion came within 1.5e-6 of gearlang's helicoid in volume on
+    the seed helical pair, 1.5e-5 on the 16/17-tooth pair, but 0.2 % off on a 12-tooth
+    pinion (against section area x face width, which gearlang's meets to 2e-9), so helical
+    trains keep the script carrying gearlang's CAD code; the spur pair gets the readable one."""
+    spur = SMALL_HELICAL.replace("helix 20deg", "").replace(", hand = right", "").replace(", hand = left", "")
+    for source, readable in ((SMALL_HELICAL, False), (spur, True)):
+        model = _compile(source)
+        text = write_script(prepare(model, model.trains[0]))
+        assert ("def involute(gear: dict, t: float)" in text) is readable
+        assert ("class GearSpec" in text) is not readable
+
+
 CROSSED = """train crossed { module 1mm ground f
     gear a (teeth = 20)
     gear b (teeth = 30)
@@ -366,14 +377,15 @@ def _codegen(path: str, out: Path, seed: str) -> str:
 
 @pytest.fixture(scope="module")
 def planetary_script(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """`gearlang codegen examples/seed/planetary.gear` as a user runs it."""
+    """`gearlang codegen examples/seed/planetary.gear -o model.py`, in this process."""
+    from gearlang import cli
     script = tmp_path_factory.mktemp("planetary") / "model.py"
-    _codegen("examples/seed/planetary.gear", script, "1")
+    assert cli.main(["codegen", str(ROOT / "examples/seed/planetary.gear"), "-o", str(script)]) == 0
     return script
 
 
 def test_script_is_standalone_readable_and_deterministic(planetary_script: Path, tmp_path: Path) -> None:
-    """The readable script: the same bytes whatever the hash seed; only math, sys,
+    """The readable script: the same bytes in another process with another hash seed; only math, sys,
     argparse and build123d imported; parameters first (each gear's tooth data and profile
     numbers, each body's axis, ratio, phases and cylinders), then one function per kind of
     solid, the involute as its equation; a few hundred lines, none of gearlang's code."""
@@ -387,12 +399,12 @@ def test_script_is_standalone_readable_and_deterministic(planetary_script: Path,
     assert imported == {"math", "sys", "argparse", "build123d"}, imported
     functions = [node.name for node in tree.body if isinstance(node, python_ast.FunctionDef)]
     assert functions == ["involute", "half_space", "tooth_space", "outline", "section", "spur_gear",
-                         "helical_gear", "cylinder", "carrier", "gear_solid", "pose", "body_solid",
+                         "cylinder", "carrier", "gear_solid", "pose", "body_solid",
                          "build_parts", "main"]
     assert not [node for node in tree.body if isinstance(node, python_ast.ClassDef)]
     for needle in ("TRAIN = 'egt'", "ANGLE = 0.0", "'sun': dict(\n        teeth=30, module=2.0",
                    "pressure_angle=20.0", "base_radius=28.1907786236", "rim_radius=80.5",
-                   "('sun', 'planet'): 51.0", "'arm': dict(colour=", "plate=(", "pins=[(51.0, 0.0), (51.0, 120.0)",
+                   "('sun', 'planet'): 51.0", "'arm': dict(\n        colour=", "plate=(", "pins=[(51.0, 0.0), (51.0, 120.0)",
                    "orbit=('arm', 51.0, 0.0)", "rb * (math.cos(phi) + sense * t * math.sin(phi))"):
         assert needle in text, needle
     assert text.index("GEARS = {") < text.index("BODIES = {") < text.index("def involute")

@@ -1,10 +1,10 @@
 """`gearlang codegen`: a standalone build123d script that rebuilds what `gearlang cad` builds.
 
-A train of spur and helical gears (external and internal) on bodies, carriers and shafts
+A train of spur gears (external and internal) on bodies, carriers and shafts
 gets the readable script (`readable`: parameters, then one plain build123d function per
-kind of solid, the involute written as its equation); any other train (racks, bevel
-gears, noncircular gears, a strain wave drive, herringbones) still gets the script that
-carries gearlang's own CAD code (`pasted`), until those kinds have readable functions.
+kind of solid, the involute written as its equation); any other train (racks, bevel,
+noncircular, helical and herringbone gears, a strain wave drive) still gets the script
+that carries gearlang's own CAD code (`pasted`), until those kinds have readable functions.
 """
 
 from __future__ import annotations

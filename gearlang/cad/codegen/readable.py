@@ -1,7 +1,7 @@
 """The readable script of a cylindrical train: parameters, then plain build123d functions.
 
-Written for trains whose gears are all external or internal, spur or helical, on bodies,
-carriers and shafts (every example but the noncircular and strain wave ones); `supported`
+Written for trains whose gears are all external or internal spur gears, on bodies,
+carriers and shafts (every example but the helical, noncircular and strain wave ones); `supported`
 says whether a layout is one. The parameter block holds every gear's tooth data and
 the exact profile numbers gearlang derives (base radius, the involute's polar angle and
 roll angles, the root fillet's points), and every body instance's axis, ratio, phases
@@ -27,11 +27,15 @@ FLANK_POINTS = 40   # a cubic spline through 40 Chebyshev points keeps within 1e
 
 
 def supported(layout: Layout) -> bool:
-    """True when every solid of `layout` is a spur or helical gear (external or internal,
-    not herringbone), a hub, a carrier plate with pins or a shaft."""
+    """True when every solid of `layout` is a spur gear (external or internal), a hub, a
+    carrier plate with pins or a shaft."""
     if layout.cones or layout.noncircular or layout.waves:
         return False
     if any(layout.train.gears[g].kind is GearKind.RACK or s.herringbone for g, s in layout.specs.items()):
+        return False
+    if any(s.helix for s in layout.specs.values()):
+        # build123d's twisted extrusion (a pipe shell) came within 1.5e-6 of gearlang's
+        # helicoid on the seed helical pair but 0.2 % off in volume on a 12-tooth pinion
         return False
     return not any(p.kind is BodyKind.CARRIER and case_size(layout, p) is not None
                    for p in layout.bodies.values())
@@ -70,7 +74,7 @@ def _gear_lines(name: str, spec: GearSpec) -> list[str]:
     rows = [", ".join(points[i:i + 2]) for i in range(0, len(points), 2)]
     fields = [f"teeth={spec.teeth}", f"module={_number(spec.module)}",
               f"pressure_angle={_number(math.degrees(spec.pressure_angle))}",
-              f"helix={_number(math.degrees(spec.helix))}", f"profile_shift={_number(spec.profile_shift)}",
+              f"profile_shift={_number(spec.profile_shift)}",
               f"addendum={_number(spec.addendum)}", f"dedendum={_number(spec.dedendum)}",
               f"root_fillet={_number(spec.root_fillet)}", f"face_width={_number(spec.face_width)}",
               f"bore={_number(spec.bore)}", f"internal={spec.internal}",
@@ -119,11 +123,10 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
     lines = [f"TRAIN = {train.name!r}",
              f"ANGLE = {_number(math.degrees(angle))}   # input angle (deg): the input "
              f"{layout.input!r} turns by it, every other body by its ratio", "",
-             "# Gears. Tooth data: teeth z, normal module m_n (mm), normal pressure angle alpha_n and",
-             "# helix angle beta at the reference circle (deg; beta > 0 right hand), profile shift x,",
-             "# addendum h_a*, dedendum h_f* and root fillet rho_f* (in modules), face width and bore",
-             "# (mm). Then the profile gearlang derives from them (mm, rad): reference radius",
-             "# r = z m_n / (2 cos beta), base radius r_b = r cos alpha_t, tip and root radii, an",
+             "# Gears (spur). Tooth data: teeth z, module m (mm), pressure angle alpha (deg), profile",
+             "# shift x, addendum h_a*, dedendum h_f* and root fillet rho_f* (in modules), face width",
+             "# and bore (mm). Then the profile gearlang derives from them (mm, rad): reference radius",
+             "# r = z m / 2, base radius r_b = r cos alpha, tip and root radii, an",
              "# internal gear's rim; the flank, the involute at radius r_b sqrt(1 + t^2) and polar",
              "# angle flank_angle + sense (t - atan t), from roll angle t = roll[0] (root end) to",
              "# roll[1] (tip end), drawn through flank_points points; fillet: the root fillet's",

@@ -2,8 +2,8 @@
 
 The functions read the parameter block `readable.parameters` writes above them (GEARS,
 BODIES, ANGLE); they are plain build123d: the involute flank from its equation, the
-root fillet through the points gearlang computed, one outline per gear extruded (spur),
-extruded with a twist (helical, Eq. 1.9) or cut out of a rim (internal), carriers,
+root fillet through the points gearlang computed, one outline per gear extruded (spur)
+or, as a hole in a rim, extruded (internal), carriers,
 hubs and shafts as cylinders, every body placed with Pos and Rot.
 """
 
@@ -96,14 +96,6 @@ def spur_gear(gear: dict) -> Solid:
     return Solid.extrude(section(gear), (0, 0, gear["face_width"]))
 
 
-def helical_gear(gear: dict) -> Solid:
-    """A helical gear: the section extruded while it turns by the twist of Eq. 1.9,
-    b tan(beta) / r (beta at the reference radius r, positive: counter-clockwise up z)."""
-    width = gear["face_width"]
-    twist = math.degrees(width * math.tan(math.radians(gear["helix"])) / gear["pitch_radius"])
-    return Solid.extrude_linear_with_rotation(section(gear), (0, 0, 0), (0, 0, width), twist)
-
-
 def cylinder(radius: float, z0: float, height: float) -> Solid:
     """A cylinder on the z axis from z0 up: a hub, shaft, carrier plate or pin."""
     return Pos(0, 0, z0) * Solid.make_cylinder(radius, height)
@@ -124,8 +116,7 @@ _GEAR_SOLIDS: dict[str, Solid] = {}   # built once per gear; planets share their
 def gear_solid(name: str) -> Solid:
     """The solid of gear `name` in its own frame: axis z, bottom face at z = 0."""
     if name not in _GEAR_SOLIDS:
-        gear = GEARS[name]
-        _GEAR_SOLIDS[name] = helical_gear(gear) if gear["helix"] else spur_gear(gear)
+        _GEAR_SOLIDS[name] = spur_gear(GEARS[name])
     return _GEAR_SOLIDS[name]
 
 
