@@ -208,7 +208,7 @@ def test_codegen_poses_the_script_like_cad_at(tmp_path):
     spec.write_text(RING_PAIR.format(centre="39.98mm"), encoding="utf-8")
     script = tmp_path / "m.py"
     assert cli.main(["codegen", str(spec), "-o", str(script), "--at", "15deg"]) == 0
-    assert f"ANGLE = {math.radians(15)!r}" in script.read_text(encoding="utf-8")
+    assert "ANGLE = 15.0   # input angle (deg)" in script.read_text(encoding="utf-8")   # readable script
     assert cli.main(["codegen", str(spec), "-o", str(script), "--at", "sideways"]) == 2
 
 

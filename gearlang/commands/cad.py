@@ -353,15 +353,15 @@ def run_codegen(args: argparse.Namespace) -> int:
     layout = _refused_or_prepared(args, model, train)
     if layout is None:
         return EXIT_ERRORS
+    text = write_script(layout, angle)
     posed = f", posed at {math.degrees(angle):g} deg" if angle else ""
     if args.output == STDIN:
-        sys.stdout.write(write_script(layout, angle))
+        sys.stdout.write(text)
         sys.stderr.write(f"a standalone build123d script of `{train.name}`{posed}\n")
         return EXIT_OK
     target = Path(args.output)
     if target.is_dir() or args.output.endswith(("/", "\\")):
         target = target / f"{train.name}.py"
-    text = write_script(layout, angle, target.name)   # its usage line names the file
     try:
         write_text(target, text)
     except OSError as exc:

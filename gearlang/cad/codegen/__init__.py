@@ -14,11 +14,10 @@ from gearlang.cad.codegen.readable import readable_script, supported
 from gearlang.cad.layout.placement import Layout
 
 
-def write_script(layout: Layout, angle: float = 0.0, stem: str = "model") -> str:
-    """The script's text for `layout`, posed by default at input angle `angle` (rad);
-    `stem` is the file name its usage line shows."""
+def write_script(layout: Layout, angle: float = 0.0) -> str:
+    """The script's text for `layout`, posed by default at input angle `angle` (rad)."""
     if supported(layout):
-        return readable_script(layout, angle, stem)
+        return readable_script(layout, angle)
     return pasted_script(layout, angle)
 
 

@@ -11,8 +11,6 @@ and cylinders; gearlang.cad.codegen.script holds the functions that build from t
 from __future__ import annotations
 
 import math
-import re
-from pathlib import Path
 
 from gearlang.cad.codegen.script import FUNCTIONS, HEADER
 from gearlang.cad.layout.placement import Layout, Placement
@@ -155,10 +153,9 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
     return "\n".join(lines + ["}"]).replace("{\n}", "{}")
 
 
-def readable_script(layout: Layout, angle: float = 0.0, stem: str = "model") -> str:
+def readable_script(layout: Layout, angle: float = 0.0) -> str:
     """The whole script for `layout` posed at input angle `angle` (rad)."""
-    name = Path(stem).stem if re.fullmatch(r"[\w.-]+", stem) else "model"   # into a docstring
-    return (HEADER.format(train=layout.train.name, stem=name) + parameters(layout, angle)
+    return (HEADER.format(train=layout.train.name) + parameters(layout, angle)
             + "\n" + FUNCTIONS)
 
 

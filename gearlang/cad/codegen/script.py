@@ -12,8 +12,8 @@ from __future__ import annotations
 HEADER = '''\
 """Train {train!r}: the solids `gearlang cad` builds, as a plain build123d script.
 
-Written by `gearlang codegen`; it needs only build123d. Run
-`python {stem}.py [out.step|out.stl] [--at DEG]`, or import it and call build_parts(deg).
+Written by `gearlang codegen`; it needs only build123d. Run it as
+`python THIS_FILE [out.step|out.stl] [--at DEG]`, or import it and call build_parts(deg).
 Millimetres and degrees. The parameters come first: each gear's tooth data and the
 profile numbers derived from them, then each body's axis, ratio and phase. Then one
 function per kind of solid. A tooth flank is the involute of the base circle, written
