@@ -1,4 +1,5 @@
-"""`gearlang codegen`: a standalone build123d script that rebuilds what `gearlang cad` builds.
+"""The older `gearlang codegen` script, still written for the trains the readable one does
+not cover yet (helical, rack, bevel, noncircular, strain wave: gearlang.cad.codegen).
 
 The script opens with the parameters (one GearSpec's fields per gear, one record per body
 instance: its axis, speed ratio, gears with face heights and phases, and the few numbers
