@@ -1,4 +1,5 @@
-"""`gearlang codegen`: a standalone build123d script that rebuilds what `gearlang cad` builds.
+"""The older `gearlang codegen` script, still written for the trains the readable one does
+not cover yet (helical, rack, bevel, noncircular, strain wave: gearlang.cad.codegen).
 
 The script opens with the parameters (one GearSpec's fields per gear, one record per body
 instance: its axis, speed ratio, gears with face heights and phases, and the few numbers
@@ -367,7 +368,7 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
     return re.sub(r"\{\n\}", "{}", "\n".join(lines + ["}"]))
 
 
-def write_script(layout: Layout, angle: float = 0.0) -> str:
+def pasted_script(layout: Layout, angle: float = 0.0) -> str:
     """The script's text for `layout`, posed by default at input angle `angle` (rad)."""
     name = layout.train.name
     head = [
@@ -396,4 +397,4 @@ def write_script(layout: Layout, angle: float = 0.0) -> str:
             + "\n".join(library) + "\n" + library_source() + _MAIN)
 
 
-__all__ = ["library_source", "parameters", "write_script"]
+__all__ = ["library_source", "parameters", "pasted_script"]
