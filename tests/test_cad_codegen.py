@@ -362,7 +362,7 @@ def test_codegen_refuses_a_mesh_cad_does_not_build(tmp_path: Path, capsys: pytes
     assert "Traceback" not in err
     for path, code in sorted(REFUSED.items()):   # examples refused, if any again
         model = _compile((ROOT / path).read_text())
-        assert all(set(_errors(cad_diagnostics(train))) == {code} for train in model.trains)
+        assert all(set(_errors(cad_diagnostics(train, codegen=True))) == {code} for train in model.trains)
         assert cli.main(["codegen", str(ROOT / path), "-o", str(out)]) == 1 and not out.exists()
         assert code in capsys.readouterr().err
 
