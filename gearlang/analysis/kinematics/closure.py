@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from collections import defaultdict, deque
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Iterable, Mapping
 
 import sympy
@@ -52,6 +52,13 @@ def tidy(expr: Expr, limit: int = 12) -> Expr:
     """cancel() for an expression of a few params; long products are left as products."""
     if expr.is_Rational or len(expr.free_symbols) > limit:
         return expr
+    return _cancelled(expr)
+
+
+@lru_cache(maxsize=4096)
+def _cancelled(expr: Expr) -> Expr:
+    """sympy.cancel, remembered: an analysis asks for the same few dozen coefficients about
+    four times each (speeds, torques, instant centres, the report), and cancel is pure."""
     return sympy.cancel(expr)
 
 
