@@ -199,3 +199,55 @@ def test_g3_helical_rack_speed() -> None:
     pitch = next(p for p in result.train().pairs).value("pitch_radius_a")
     assert pitch == pytest.approx(float(expected), rel=1e-12)          # the pair geometry has it
     assert sympy.simplify(g - expected) == 0, f"v/w = {g}, expected {expected}"
+
+
+
+def _g4_case(style: str) -> Case:
+    """Driving `a` (5 N*m) moves only the unloaded idler `b`; `c` follows the held `h`. By
+    virtual work the free speed w_b gives T_a * (-N_b/N_a) = 0 with nothing to balance it:
+    no equilibrium, so `drive-mismatch` (Eq. 1.24-1.26). `style`: N_a = 25 as a literal or
+    as a free param."""
+    b = Builder("t", "frame", Fraction(1))
+    b.gear("b", b.teeth("Nb", 20))
+    b.gear("a", b.teeth("Na", 25, style))
+    b.gear("c", b.teeth("Nc", 30))
+    b.gear("h", b.teeth("Nh", 40))
+    b.revolute(["b", "a", "c", "h"], "frame")
+    b.mesh("b", "a", "external", "frame", EXTERNAL)
+    b.mesh("c", "h", "external", "frame", EXTERNAL)
+    b.analyze(Block(("a",), ("c",), ("h",), drive=("a", Fraction(10), Fraction(5))))
+    return b.build("fixed")
+
+
+def _errors(case: Case) -> set[str]:
+    from gearlang.analysis.api import analyze_model
+    from gearlang.frontend import compile_text
+
+    compilation = compile_text(case.text, "<g4>")
+    assert compilation.model is not None
+    result = analyze_model(compilation.model)
+    return {d.code for d in [*compilation.diagnostics, *result.diagnostics] if d.severity.value == "error"}
+
+
+def test_g4_numeric_twin_is_diagnosed() -> None:
+    """The oracle finds no torque balance; gearlang says `drive-mismatch` with N_a = 25."""
+    case = _g4_case("literal")
+    assert oracle.torque_balance(case.desc, case.desc.blocks[0]) is None
+    assert oracle.expected_errors(case.desc) == {"drive-mismatch"}
+    assert _errors(case) == {"drive-mismatch"}
+    assert check(case).kind == "agreed"
+
+
+def test_g4_is_classified_known() -> None:
+    """The comparison files the free-param twin under KNOWN["G4"] while G4 is open."""
+    verdict = check(_g4_case("symbol"))
+    assert verdict.kind in ("known", "agreed"), verdict.problems
+    assert verdict.kind == "agreed" or verdict.known == ["G4"]
+
+
+@pytest.mark.xfail(strict=True, reason="G4 open: statics.torques lets sympy.solve drop the "
+                                       "equation T_a*(-20/Na) = 0, which has no unknown torque")
+def test_g4_free_teeth_drive_torque_without_balance() -> None:
+    """G4 (open; the 10k oracle run of 20 December 2026, seed 100758, a strain-wave train):
+    with N_a a free param the same train passes clean and reports 50 W into `a`, none out."""
+    assert _errors(_g4_case("symbol")) == {"drive-mismatch"}
