@@ -3,6 +3,8 @@
     python benchmarks/mutation.py --room analysis --sample 200 --seed 1
     python benchmarks/mutation.py --room semantics --sample 100 --seed 1 --jobs 1
     python benchmarks/mutation.py --room profiles --module involute --sample 0   # every mutant
+    python benchmarks/mutation.py --module kinematics.mobility --sample 0 \
+        --tests tests/test_mobility.py tests/fuzz/test_fuzz_oracle.py             # one module
     python benchmarks/mutation.py --room analysis --list                         # counts only
     python benchmarks/mutation.py --room analysis --sample 200 --seed 1 --report  # no run
 
@@ -14,7 +16,9 @@ first failure. All mutants of analysis/ take hours on two cores, so this draws
 `random.Random(seed).sample` of the sorted mutant names of one room (`--sample 0`: all)
 and prints the score with a 95 % Wilson interval and the diff of every survivor.
 Analysis and semantics mutants run the non-CAD test selection of pyproject.toml;
-`--room profiles` swaps in the outline and inspection tests (build123d needed).
+`--room profiles` swaps in the outline and inspection tests (build123d needed), `--tests`
+any list. Only the room (or `--module`) is mutated: writing the ~25,000 mutants of all
+three rooms takes libcst most of an hour on the loaded two cores.
 """
 
 from __future__ import annotations
@@ -46,6 +50,12 @@ def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
     return centre - half, centre + half
+
+
+def only_mutate(room: str, module: str | None) -> list[str]:
+    """The glob of the files to mutate: a room's folder, or one module of it."""
+    folder = ROOMS[room].rstrip(".").replace(".", "/")
+    return [f"{folder}/{module.replace('.', '/')}.py"] if module else [f"{folder}/*"]
 
 
 def generate(jobs: int) -> None:
@@ -107,9 +117,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=2, help="mutants run at once")
     parser.add_argument("--list", action="store_true", help="only count the mutants per module")
     parser.add_argument("--report", action="store_true", help="only print the stored results")
+    parser.add_argument("--tests", nargs="+", help="the test selection (default: pyproject's)")
     args = parser.parse_args(argv)
     os.chdir(ROOT)
     os.environ.setdefault("GEARLANG_FUZZ_EXAMPLES", FUZZ_EXAMPLES)
+    from mutmut.configuration import config
+
+    config().only_mutate = only_mutate(args.room, args.module)
+    if args.room == "profiles":
+        config().pytest_add_cli_args_test_selection = PROFILE_TESTS
+    if args.tests:
+        config().pytest_add_cli_args_test_selection = args.tests
     if not args.report:
         generate(args.jobs)
     codes = results()
@@ -126,10 +144,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{len(picked)} mutants of {ROOMS[args.room]}{args.module or ''} (seed {args.seed})", flush=True)
     if not args.report:
         from mutmut.__main__ import cli
-        from mutmut.configuration import config
 
-        if args.room == "profiles":
-            config().pytest_add_cli_args_test_selection = PROFILE_TESTS
         cli.main(args=["run", "--max-children", str(args.jobs), *picked], standalone_mode=False)
         codes = results()
     return report(picked, codes)
