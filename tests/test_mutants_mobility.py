@@ -73,3 +73,52 @@ def test_a_gear_meshing_a_welded_gear_is_locked_after_it() -> None:
     assert mob.effective == 1
     locked = [d for d in diags if d.code == "over-constrained"]
     assert len(locked) == 1 and "`t`" in locked[0].message and "`s`" not in locked[0].message
+
+
+def test_identical_planets_are_named_in_the_redundancy_note() -> None:
+    """Three planets (30/21/72): by hand n = 7, k = 3 + 3 revolutes + 6 meshes = 12,
+    sum f = 6 + 12 = 18, M = 3 (7 - 12 - 1) + 18 = 0, true mobility 2: 2 redundant, the
+    2 extra planets. The note says so in its message, its notes and the Mobility notes."""
+    import modelkit
+
+    graph = build_graph(modelkit.planetary(planets=3).build())
+    mob, diags = mobility(graph, Closure(graph))
+    assert (mob.grubler, mob.effective, mob.redundant_constraints) == (0, 2, 2)
+    note = next(d for d in diags if d.code == "redundant-constraints")
+    assert note.message == ("train `egt` has 2 redundant constraint(s): Grübler's count "
+                            "(Eq. 1.2) gives 0, its true mobility is 2")
+    share = "the 3 identical `planet` share the load, 2 of them redundant"
+    assert note.notes == (share,)
+    assert note.span is not None
+    assert mob.notes == ("Grübler's count (Eq. 1.2) gives 0, the velocity constraints leave 2: "
+                         "2 constraint(s) are redundant; " + share,)
+
+
+def test_symbolic_count_note_and_lock_labels_carry_text_and_place() -> None:
+    """A symbolic planet count is noted with its text at the planet; a locked triangle's
+    error labels its meshes (each with a span and the words of the lock)."""
+    import modelkit
+
+    graph = build_graph(modelkit.planetary(planets=sympy_symbol("K")).build())
+    _, diags = mobility(graph, Closure(graph))
+    note = next(d for d in diags if d.code == "symbolic-planet-count")
+    assert note.message == ("`planet` has a symbolic count `K`: one representative is analysed; "
+                            "identical planets add only redundant constraints")
+    assert note.span is not None
+    graph = _graph("""    gear a (teeth = 20); gear b (teeth = 30); gear c (teeth = 40)
+    revolute a, b, c -> frame
+    mesh a -- b
+    mesh b -- c
+    mesh c -- a""")
+    mob, diags = mobility(graph, Closure(graph))
+    assert mob.effective == 0
+    error = next(d for d in diags if d.code == "over-constrained")
+    assert error.message == "train `t` cannot move: its meshes lock every member"
+    assert error.labels and all(label.span is not None and label.message ==
+                                "this mesh closes a circuit that locks" for label in error.labels)
+
+
+def sympy_symbol(name: str):
+    import sympy
+
+    return sympy.Symbol(name, positive=True, integer=True)
