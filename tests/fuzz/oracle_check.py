@@ -25,14 +25,11 @@ from tests.fuzz.harness import CASE_SECONDS, CaseTimeout, deadline
 from tests.fuzz.trains import Case, TrainD
 
 VERDICTS = ("agreed", "known", "disagreed", "crashed")
-KNOWN: dict[str, str] = {
-    "G4": "with a free param in the teeth, a drive torque that no load balances (a member "
-          "that moves only unloaded bodies) passes: statics.torques drops the equation with "
-          "no unknown torque (sympy.solve solves generically) instead of `drive-mismatch`",
-}
+KNOWN: dict[str, str] = {}
 """Open gearlang bugs the comparison steps around (each has a strict xfail test in
 tests/fuzz/test_fuzz_oracle.py): a case that meets one and disagrees in nothing else is
-`known` (it passes) and says which in `known`. G1-G3 are fixed; G4 is open."""
+`known` (it passes) and says which in `known`. None is open: G1-G4 are fixed (G4, a drive
+torque nothing balances on gears of symbolic teeth, is now `drive-mismatch`)."""
 
 
 @dataclass
@@ -116,24 +113,13 @@ def _ask(ta: Any, desc: TrainD) -> list[tuple[oracle.Query, object]]:
     return out
 
 
-def _meets_g4(desc: TrainD, got: set[str], want: set[str]) -> bool:
-    """Only `drive-mismatch` missing, for a drive torque the oracle cannot balance, with a
-    free param in the train (KNOWN["G4"]); the numeric twin is diagnosed."""
-    driven = [b for b in desc.blocks if b.drive]
-    return (want - got == {"drive-mismatch"} and got <= want and bool(driven)
-            and bool(desc.free) and oracle.torque_balance(desc, driven[0]) is None)
-
-
 def compare(ta: Any, desc: TrainD, diagnostics: list[Any], answers: list[tuple[oracle.Query, object]],
             value: _Values, full: bool, known: list[str] | None = None) -> list[str]:
     """Every disagreement between gearlang's results and the oracle, as readable lines."""
     problems: list[str] = []
     got = {d.code for d in diagnostics if d.severity.value == "error"}
     want = oracle.expected_errors(desc)
-    if got != want and _meets_g4(desc, got, want):
-        if known is not None:
-            known.append("G4")
-    elif got != want:
+    if got != want:
         messages = [f"{d.code}: {d.message}" for d in diagnostics if d.severity.value == "error"]
         problems.append(f"errors {sorted(got)}, expected {sorted(want)}: {messages}")
     free = oracle.config(desc)

@@ -238,16 +238,10 @@ def test_g4_numeric_twin_is_diagnosed() -> None:
     assert check(case).kind == "agreed"
 
 
-def test_g4_is_classified_known() -> None:
-    """The comparison files the free-param twin under KNOWN["G4"] while G4 is open."""
-    verdict = check(_g4_case("symbol"))
-    assert verdict.kind in ("known", "agreed"), verdict.problems
-    assert verdict.kind == "agreed" or verdict.known == ["G4"]
-
-
-@pytest.mark.xfail(strict=True, reason="G4 open: statics.torques lets sympy.solve drop the "
-                                       "equation T_a*(-20/Na) = 0, which has no unknown torque")
 def test_g4_free_teeth_drive_torque_without_balance() -> None:
-    """G4 (open; the 10k oracle run of 20 December 2026, seed 100758, a strain-wave train):
-    with N_a a free param the same train passes clean and reports 50 W into `a`, none out."""
-    assert _errors(_g4_case("symbol")) == {"drive-mismatch"}
+    """G4 (fixed; found by the 10k oracle run of 20 December 2026, seed 100758, a strain-wave
+    train): with N_a a free param the same train passed clean and reported 50 W into `a`,
+    none out; sympy.solve had dropped T_a*(-20/N_a) = 0, which holds no unknown torque."""
+    case = _g4_case("symbol")
+    assert _errors(case) == {"drive-mismatch"}
+    assert check(case).kind == "agreed"

@@ -65,6 +65,10 @@ def torques(closure: Closure, loads: Mapping[str, Expr], held: Iterable[str] = (
         values = solved[0]
     else:
         values = {}
+    # sympy.solve drops an equation free of the unknowns as true "in general" (a drive
+    # torque on a gear of symbolic teeth that nothing balances): every one must vanish
+    if any(sympy.cancel(eq.subs(values)) != 0 for eq in equations):
+        raise KinematicsError("the given torques cannot be in equilibrium (virtual work)")
     for n in bodies:
         value = total[n].subs(values) if n in unknown else total[n]
         result[n] = sympy.factor(value) if len(value.free_symbols) <= 12 else value
