@@ -172,3 +172,31 @@ def test_symbolic_planet_count_is_counted_in_links_pairs_and_freedoms():
     document.add(mobility_section(ta))
     text = " ".join(render_text(document).split())
     assert "3((n + 4) - (3*n + 3) - 1) + (5*n + 3) = 3 - n" in text
+
+
+
+def test_a_join_of_k_members_is_k_minus_1_pairs():
+    """Shaft `s` on the frame with gears `g1`, `g2` joined to it (one join of 3 members:
+    k - 1 = 2 pairs), `g3` and `g4` on the frame meshing them. By hand: n = 6, k = 3
+    revolutes + 2 + 2 meshes = 7, F = 3 + 2 * 2 = 7, M = 3(6 - 7 - 1) + 7 = 1 (Eq. 1.2),
+    and one free speed truly (w_3 = -N1/N3 w_s, w_4 = -N2/N4 w_s): nothing redundant."""
+    kit = modelkit.TrainKit()
+    kit.shaft("s").gear("g1", 20).gear("g2", 30).gear("g3", 40).gear("g4", 45)
+    kit.revolute("s", "g3", "g4").join("s", "g1", "g2").mesh("g1", "g3").mesh("g2", "g4")
+    mob, diags = _mobility(kit)
+    assert (mob.links, mob.pairs, mob.freedoms) == (6, 7, 7)
+    assert (mob.grubler, mob.effective, mob.redundant_constraints) == (1, 1, 0)
+    assert mob.effective == numeric.mobility(kit.build())
+
+
+def test_simpson_counts_its_three_member_join_as_two_pairs():
+    """modelkit.simpson by hand: links n = 14 (case, input, output, sun, two carriers, two
+    rings, 3 + 3 planets); revolutes 13 (input, output, sun, both carriers, both rings on the
+    case; 6 planets on their carriers); meshes 12; `join front_carrier, rear_ring, output`:
+    2 pairs. k = 13 + 2 + 12 = 27, F = 13 + 2 * 12 = 37, M = 3(14 - 27 - 1) + 37 = -5.
+    Nothing engaged: sun, output (= front carrier = rear ring), rear carrier and front ring
+    under two Willis equations leave 2 free speeds, the unconnected input 1: 3, so 8
+    redundant (the join counted as 3 pairs would give -8 and 11)."""
+    mob, _ = _mobility(modelkit.simpson())
+    assert (mob.links, mob.pairs, mob.freedoms) == (14, 27, 37)
+    assert (mob.grubler, mob.effective, mob.redundant_constraints) == (-5, 3, 8)
