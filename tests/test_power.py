@@ -74,6 +74,29 @@ def test_fergusson_one_planet_by_hand():
     assert "24.8" in diag.message
 
 
+
+def test_absolute_mesh_power_is_signed_from_gear_a_to_gear_b():
+    """The sign of the absolute mesh power: the power gear a passes to gear b. Fergusson,
+    ring 1 held, sun driven with w_s = 1, T_s = 1 (the input power 1): the sun has one mesh,
+    so it passes all of the input power on, +1 sun -> planet; ring 2 is the output with
+    w_r2 = 1/125 and T_r2 = -125 (test_fergusson_one_planet_by_hand), so the load takes
+    -T_r2 w_r2 = 1 from it, all through its one mesh: +1 planet -> r2; ring 1 stands: 0.
+    Written `mesh r2 -- planet` the same power runs from b to a: -1."""
+    (flow,), _ = circulating_power(fergusson_kit().build())
+    meshes = by_mesh(flow)
+    assert flow.input_power == 1
+    assert [meshes[m].absolute_power for m in ("sun--planet", "planet--r1", "planet--r2")] == [1, 0, 1]
+    kit = TrainKit()
+    kit.gear("sun", 18).carrier("arm").gear("planet", 27, count=3).ring("r1", 72).ring("r2", 75)
+    kit.revolute("sun", "arm", "r1", "r2").revolute("planet", base="arm")
+    kit.mesh("sun", "planet").mesh("planet", "r1").mesh("r2", "planet")
+    kit.analyze(["sun"], ["r2"], ["r1"])
+    (flow,), _ = circulating_power(kit.build())
+    meshes = by_mesh(flow)
+    assert flow.g == sympy.Rational(1, 125)
+    assert [meshes[m].absolute_power for m in ("sun--planet", "planet--r1", "r2--planet")] == [1, 0, -1]
+
+
 def numpy_one_carrier(central, planets, meshes, held, driver):
     """Speeds and tangential tooth forces from pitch-point kinematics and force balance.
 
