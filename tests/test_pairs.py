@@ -207,6 +207,23 @@ def test_bevel_undercut_counts_virtual_teeth():
     assert "undercut" not in codes(diags)
 
 
+
+def test_bevel_contact_ratio_on_tredgolds_back_cone():
+    """20/40 at 90 deg: tan d1 = 20/40, d2 = 90 deg - d1; the back-cone spur pair has
+    z_v = z / cos(delta) teeth (Tredgold), and its contact ratio, written here for a
+    standard 20 deg full-depth pair of module 1, is 1.712 (z * cos(delta) would give 1.528)."""
+    p, _ = pair_of(gear("pinion", 20), gear("wheel", 40), kind=MeshKind.BEVEL, shaft_angle=90 * DEG)
+    d1 = math.atan(20 / 40)
+    zv1, zv2 = 20 / math.cos(d1), 40 / math.cos(math.pi / 2 - d1)
+    a = 20 * DEG
+    r1, r2 = zv1 / 2, zv2 / 2
+    approach = math.sqrt((r1 + 1) ** 2 - (r1 * math.cos(a)) ** 2)
+    recess = math.sqrt((r2 + 1) ** 2 - (r2 * math.cos(a)) ** 2)
+    expected = (approach + recess - (r1 + r2) * math.sin(a)) / (math.pi * math.cos(a))
+    assert expected == pytest.approx(1.712, abs=5e-4)
+    assert float(p.value("contact_ratio_transverse")) == pytest.approx(expected, rel=1e-9)
+
+
 HELICAL = """
 import std.tooth_systems.iso53
 train helical_pair {
