@@ -64,6 +64,24 @@ def involute_deviation(spec: GearSpec, points: np.ndarray, centre_turn: float) -
     return float(np.max(np.abs(error))), int(keep.sum())
 
 
+
+@pytest.mark.parametrize("alpha,x,internal", [
+    (14.5, 0.0, False), (20.0, 0.4, False), (25.0, 0.0, False), (25.0, -0.3, False),
+    (14.5, 0.3, True), (25.0, 0.0, True),
+])
+def test_flank_is_the_involute_of_its_own_pressure_angle(alpha: float, x: float, internal: bool) -> None:
+    """The outline's flank splines against the involute written in `involute_deviation` from
+    the pressure angle, base radius r cos(alpha) and tooth thickness m (pi/2 + 2 x tan alpha)
+    (an involute of another angle, 20 deg at 14.5 deg, is off by tens of microns)."""
+    spec = GearSpec(module=2.0, teeth=60 if internal else 23, pressure_angle=alpha * DEG,
+                    profile_shift=x, internal=internal, cutter_teeth=20 if internal else None)
+    samples = [seg[1].evaluate(np.linspace(seg[1].knots[0], seg[1].knots[-1], 200))
+               for space in outline(spec)[0][:3] for seg in space if seg[0] == "spline"]
+    deviation, count = involute_deviation(spec, np.vstack(samples), 0.0)
+    assert count > 300
+    assert deviation < 0.05 * MICRON, deviation
+
+
 def _dxf_points(path: Path) -> tuple[np.ndarray, list]:
     doc = ezdxf.readfile(str(path))
     msp = doc.modelspace()
