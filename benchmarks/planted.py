@@ -41,6 +41,7 @@ class Bug:
     path: str            # file relative to the project root
     edits: tuple[tuple[str, str], ...]   # (regex, replacement) pairs, each matching once
     tests: tuple[str, ...]
+    variants: tuple[tuple[tuple[str, str], ...], ...] = ()   # other spellings of the code
 
 
 FLANK_TESTS = ("tests/test_cad_outlines.py::test_flank_is_the_involute_of_its_own_pressure_angle",
@@ -54,7 +55,12 @@ BUGS: tuple[Bug, ...] = (
         # the carrier's coefficient -(na + s * nb), s = -1 for an internal mesh: use +1 there
         ((r"(row\[c\]\s*\+=\s*-\(\s*na\s*\+\s*)s(\s*\*\s*nb\s*\))",
           r"\1(1 if edge.kind is MeshKind.INTERNAL else s)\2"),),
-        ("tests/test_kinematics.py",)),
+        ("tests/test_kinematics.py",),
+        # main after the `closure` merge: terms (c, -(na + snb)) and linear_row's (-s, nb)
+        (((r"(terms\.append\(\(c,\s*-\(\s*na\s*\+\s*)snb(\s*\)\)\))",
+           r"\1(nb if edge.kind is MeshKind.INTERNAL else snb)\2"),
+          (r"(linear\(\[\(-1,\s*na\),\s*\()-s(,\s*nb\)\]\))",
+           r"\1-(1 if edge.kind is MeshKind.INTERNAL else s)\2")),)),
     Bug("grubler-joins",
         "Grübler: a join of k members counted k joints instead of k - 1",
         "gearlang/analysis/kinematics/mobility.py",
@@ -93,13 +99,20 @@ BUGS: tuple[Bug, ...] = (
 def plant(root: Path, bug: Bug) -> None:
     """Apply `bug` to the copy at `root`; stop loudly when the target text has moved."""
     path = root / bug.path
-    text = path.read_text(encoding="utf-8")
-    for pattern, replacement in bug.edits:
-        text, n = re.subn(pattern, replacement, text, flags=re.MULTILINE)
-        if n != 1:
-            raise SystemExit(f"planted.py: bug `{bug.name}`: {n} matches of {pattern!r} in {bug.path}, "
-                             "expected 1: update BUGS to the current code")
-    path.write_text(text, encoding="utf-8")
+    original = path.read_text(encoding="utf-8")
+    misses = []
+    for edits in (bug.edits, *bug.variants):   # the first spelling whose every edit matches once
+        text = original
+        for pattern, replacement in edits:
+            text, n = re.subn(pattern, replacement, text, flags=re.MULTILINE)
+            if n != 1:
+                misses.append(f"{n} matches of {pattern!r}")
+                break
+        else:
+            path.write_text(text, encoding="utf-8")
+            return
+    raise SystemExit(f"planted.py: bug `{bug.name}` in {bug.path}: {'; '.join(misses)} "
+                     "(expected 1 each): update BUGS to the current code")
 
 
 def copy_project(source: Path, dest: Path) -> None:
@@ -152,8 +165,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.list:
         for b in bugs:
             print(f"{b.name}: {b.what}\n  {b.path}:")
-            for pattern, replacement in b.edits:
-                print(f"    {pattern!r} -> {replacement!r}")
+            for k, edits in enumerate((b.edits, *b.variants)):
+                for pattern, replacement in edits:
+                    print(f"    {'or ' if k else ''}{pattern!r} -> {replacement!r}")
             print(f"  tests: {' '.join(b.tests)}")
         return 0
     rows = [("bug", "tests run", "result", "seconds")]
