@@ -91,6 +91,11 @@ train small_helical {
 """
 
 
+# the helical rack made spur: a 17-tooth pinion driving a 10-tooth rack, a readable script
+SPUR_RACK = HELICAL_RACK.replace("    helix 15deg\n", "").replace(", hand = right", "").replace(
+    "helical_rack", "spur_rack")
+
+
 def _component_example(path: Path) -> str:
     """A train holding the stdlib component's `// example:` line (as tests/test_stdlib.py)."""
     example = next(line for line in path.read_text().splitlines() if line.startswith("// example:"))
@@ -99,10 +104,11 @@ def _component_example(path: Path) -> str:
             f"  module 2mm\n  ground frame\n  {example.removeprefix('// example:').strip()}\n}}\n")
 
 
-SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear")
+SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear", "spur_rack")
 """The cases the suite rebuilds: the seed planetary (spur sun and planets, an internal
-ring, a carrier with pins) and the seed three-link pair, both readable scripts. Every other case (compound bodies, shafts, the eight-speed automatic, and the
-trains that still get the pasted script: noncircular, strain wave, rack, bevel) is
+ring, a carrier with pins), the seed three-link pair and a spur rack and pinion, all
+readable scripts. Every other case (compound bodies, shafts, the eight-speed automatic, and the
+trains that still get the pasted script: noncircular, strain wave, helical, helical rack, bevel) is
 rebuilt by benchmarks/sweeps/test_cad_sweeps.py."""
 
 
@@ -128,6 +134,7 @@ def _cases(sample: bool = False) -> list:
         cases.append(pytest.param(name, "", id=f"{name}[{tag}]", marks=pytest.mark.skip(reason=skip)))
     cases += [pytest.param("small_helical", SMALL_HELICAL, id="inline-small-helical"),
               pytest.param("helical_rack", HELICAL_RACK, id="inline-helical-rack"),
+              pytest.param("spur_rack", SPUR_RACK, id="inline-spur-rack"),
               pytest.param("bevel_compound", BEVEL_COMPOUND, id="inline-bevel-75deg-compound")]
     return cases
 
@@ -329,14 +336,19 @@ def test_a_misphased_gear_is_caught(scripts: Scripts) -> None:
 def test_a_helical_train_gets_the_pasted_script() -> None:
     """build123d's twisted extrusion came within 1.5e-6 of gearlang's helicoid in volume on
     the seed helical pair, 1.5e-5 on the 16/17-tooth pair, but 0.2 % off on a 12-tooth
-    pinion (against section area x face width, which gearlang's meets to 2e-9), so helical
-    trains keep the script carrying gearlang's CAD code; the spur pair gets the readable one."""
+    pinion (against section area x face width, which gearlang's meets to 2e-9). A loft
+    through the outline turned every 2 deg meets section area x face width to 7e-9 on the
+    16-tooth pinion by adaptive integration, but `measure`'s fixed Gauss rule reads it
+    1.8e-5 off (5e-5 with 5 deg steps), and the adaptive rule misreads the spur prisms by
+    5e-5, so helical trains (and a helical rack) keep the script carrying gearlang's CAD
+    code; the spur pair and a spur rack get the readable one."""
     spur = SMALL_HELICAL.replace("helix 20deg", "").replace(", hand = right", "").replace(", hand = left", "")
-    for source, readable in ((SMALL_HELICAL, False), (spur, True)):
+    for source, readable in ((SMALL_HELICAL, False), (spur, True), (HELICAL_RACK, False), (SPUR_RACK, True)):
         model = _compile(source)
         text = write_script(prepare(model, model.trains[0]))
         assert ("def involute(gear: dict, t: float)" in text) is readable
         assert ("class GearSpec" in text) is not readable
+        assert ("rack=(" in text) is (readable and "rack bar" in source)   # a readable rack entry
 
 
 CROSSED = """train crossed { module 1mm ground f
@@ -399,7 +411,7 @@ def test_script_is_standalone_readable_and_deterministic(planetary_script: Path,
     assert imported == {"math", "sys", "argparse", "build123d"}, imported
     functions = [node.name for node in tree.body if isinstance(node, python_ast.FunctionDef)]
     assert functions == ["involute", "half_space", "tooth_space", "outline", "section", "spur_gear",
-                         "cylinder", "carrier", "gear_solid", "pose", "body_solid",
+                         "rack_bar", "cylinder", "carrier", "gear_solid", "pose", "body_solid",
                          "build_parts", "main"]
     assert not [node for node in tree.body if isinstance(node, python_ast.ClassDef)]
     for needle in ("TRAIN = 'egt'", "ANGLE = 0.0", "'sun': dict(\n        teeth=30, module=2.0",

@@ -1,7 +1,7 @@
 """The readable script of a cylindrical train: parameters, then plain build123d functions.
 
-Written for trains whose gears are all external or internal spur gears, on bodies,
-carriers and shafts (every example but the helical, noncircular and strain wave ones); `supported`
+Written for trains whose gears are all external or internal spur gears or spur racks,
+on bodies, carriers and shafts (every example but the helical, noncircular and strain wave ones); `supported`
 says whether a layout is one. The parameter block holds every gear's tooth data and
 the exact profile numbers gearlang derives (base radius, the involute's polar angle and
 roll angles, the root fillet's points), and every body instance's axis, ratio, phases
@@ -18,19 +18,23 @@ from gearlang.cad.profiles.involute import half_profile
 from gearlang.cad.solids.assembly import body_colours, carrier_size, hub_size, shaft_size
 from gearlang.cad.solids.bevel_case import case_size
 from gearlang.cad.solids.cylindrical import rim_radius
-from gearlang.cad.spec import GearSpec
+from gearlang.cad.solids.rack import rack_phase
+from gearlang.cad.spec import MM, GearSpec
 from gearlang.model import BodyKind, GearKind
 
 FLANK_POINTS = 40   # a cubic spline through 40 Chebyshev points keeps within 1e-7 mm of the involute
 
 
 def supported(layout: Layout) -> bool:
-    """True when every solid of `layout` is a spur gear (external or internal), a hub, a
-    carrier plate with pins or a shaft."""
+    """True when every solid of `layout` is a spur gear (external or internal), a spur
+    rack alone on its body, a hub, a carrier plate with pins or a shaft."""
     if layout.cones or layout.noncircular or layout.waves:
         return False
-    if any(layout.train.gears[g].kind is GearKind.RACK or s.herringbone for g, s in layout.specs.items()):
+    if any(s.herringbone for s in layout.specs.values()):
         return False
+    if any(len(p.gears) > 1 and any(layout.train.gears[g].kind is GearKind.RACK for g in p.gears)
+           for p in layout.bodies.values()):
+        return False   # a rack shares no body: body_solid would turn it on a hub
     if any(s.helix for s in layout.specs.values()):
         # build123d's twisted extrusion (a pipe shell) came within 1.5e-6 of gearlang's
         # helicoid on the seed helical pair but 0.2 % off in volume on a 12-tooth pinion
@@ -89,6 +93,17 @@ def _gear_lines(name: str, spec: GearSpec) -> list[str]:
     return lines + ["        ]),"]
 
 
+def _rack_lines(name: str, spec: GearSpec, layout: Layout) -> list[str]:
+    """The GEARS entry of a (spur) rack: the basic rack's tooth data and where its teeth
+    start, phased against its mate (gearlang.cad.solids.rack.rack_phase)."""
+    x0, count, _ = rack_phase(spec, layout, name)
+    fields = [f"module={_number(spec.module)}", f"pressure_angle={_number(math.degrees(spec.pressure_angle))}",
+              f"addendum={_number(spec.addendum)}", f"dedendum={_number(spec.dedendum)}",
+              f"allowance={_number(spec.thickness_allowance)}", f"face_width={_number(spec.face_width)}",
+              f"rack=({_number(x0)}, {count})"]
+    return _wrapped(f"    {name!r}: dict(", fields)
+
+
 def _cylinder(values: tuple[float, float, float]) -> str:
     return "(" + ", ".join(_number(v) for v in values) + ")"
 
@@ -96,12 +111,16 @@ def _cylinder(values: tuple[float, float, float]) -> str:
 def _body_lines(layout: Layout, p: Placement, colour: tuple[float, float, float] | None) -> list[str] | None:
     """The BODIES entry of one body instance, None when nothing is built or posed."""
     fields = [f"axis=({_number(p.x)}, {_number(p.y)})", f"ratio={_number(p.ratio)}"]
+    if p.kind is BodyKind.RACK:   # a rack slides along x by ratio (m per rad of the input)
+        fields[1] = f"slide={_number(p.ratio * MM * math.pi / 180)}"
     if colour is not None:
         fields.insert(0, "colour=(" + ", ".join(_number(c) for c in colour) + ")")
     if p.carrier is not None:
         fields.append(f"orbit=({p.carrier!r}, {_number(p.orbit_radius)}, {_number(math.degrees(p.orbit_angle))})")
     if p.gears:
-        gears = ", ".join(f"{g!r}: ({_number(p.z[g])}, {_number(math.degrees(p.phase[g]))})" for g in p.gears)
+        rack = {g for g in p.gears if layout.train.gears[g].kind is GearKind.RACK}   # phased in GEARS
+        gears = ", ".join(f"{g!r}: ({_number(p.z[g])}, {_number(0.0 if g in rack else math.degrees(p.phase[g]))})"
+                          for g in p.gears)
         fields.append(f"gears={{{gears}}}")
         if len(p.gears) > 1:
             fields.append(f"hub={_cylinder(hub_size(layout, p))}")
@@ -130,9 +149,17 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
              "# roll[1] (tip end), drawn through flank_points points; fillet: the root fillet's",
              "# points from the root circle to the flank (the tooth space centred on +x).",
              "GEARS = {"]
+    if any(train.gears[g].kind is GearKind.RACK for g in layout.specs):
+        lines[-1:-1] = [
+            "# A rack: module, pressure angle, addendum and dedendum as above, allowance: the tooth",
+            "# thickness allowance (mm); rack: (x0 mm, count), its count teeth centred at x0 + k p",
+            "# (pitch p = pi m, k from -count // 2), phased against its mate; pitch line on y = 0."]
     for name in train.gears:
         if name in layout.specs:
-            lines += _gear_lines(name, layout.specs[name])
+            if train.gears[name].kind is GearKind.RACK:
+                lines += _rack_lines(name, layout.specs[name], layout)
+            else:
+                lines += _gear_lines(name, layout.specs[name])
     lines += ["}", "", "# Meshes: operating centre distance a_w (mm), as laid out.", "MESHES = {"]
     lines += [f"    ({pair.a!r}, {pair.b!r}): {_number(pair.center_distance)},"
               for pair in layout.pairs]
@@ -141,6 +168,7 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
               "# the input; orbit: a planet's (carrier, radius mm, angle deg at input angle 0); gears:",
               "# {gear: (bottom face z mm, phase deg)}; hub, shaft, carrier plate and pin: cylinders",
               "# (radius, z0, height) mm on the axis; pins: (orbit radius mm, angle deg) of each pin.",
+              "# A rack's body slides along x by slide mm per degree of the input instead of turning.",
               "# A body without a colour is not built (a carrier without planets): its planets ride on it.",
               "BODIES = {"]
     colours = body_colours(layout)

@@ -3,7 +3,7 @@
 The functions read the parameter block `readable.parameters` writes above them (GEARS,
 BODIES, ANGLE); they are plain build123d: the involute flank from its equation, the
 root fillet through the points gearlang computed, one outline per gear extruded (spur)
-or, as a hole in a rim, extruded (internal), carriers,
+or, as a hole in a rim, extruded (internal), racks as a polygon extruded, carriers,
 hubs and shafts as cylinders, every body placed with Pos and Rot.
 """
 
@@ -96,6 +96,23 @@ def spur_gear(gear: dict) -> Solid:
     return Solid.extrude(section(gear), (0, 0, gear["face_width"]))
 
 
+def rack_bar(gear: dict) -> Solid:
+    """A basic rack, pitch line on y = 0, teeth toward +y: trapezoidal teeth (flanks at the
+    pressure angle) of pitch p = pi m on a bar 3 m deep below the root line, extruded."""
+    m, alpha = gear["module"], math.radians(gear["pressure_angle"])
+    x0, count = gear["rack"]
+    p = math.pi * m
+    w = p / 4 - gear["allowance"] / 2   # half the tooth thickness on the pitch line
+    ha, hf = gear["addendum"] * m, gear["dedendum"] * m
+    xs = [x0 + (k - count // 2) * p for k in range(count)]
+    corners = [(xs[0] - p / 2, -hf - 3 * m), (xs[-1] + p / 2, -hf - 3 * m), (xs[-1] + p / 2, -hf)]
+    for xc in reversed(xs):
+        corners += [(xc + w + hf * math.tan(alpha), -hf), (xc + w - ha * math.tan(alpha), ha),
+                    (xc - w + ha * math.tan(alpha), ha), (xc - w - hf * math.tan(alpha), -hf)]
+    corners.append((xs[0] - p / 2, -hf))
+    return Solid.extrude(Face(Wire.make_polygon(corners)), (0, 0, gear["face_width"]))
+
+
 def cylinder(radius: float, z0: float, height: float) -> Solid:
     """A cylinder on the z axis from z0 up: a hub, shaft, carrier plate or pin."""
     return Pos(0, 0, z0) * Solid.make_cylinder(radius, height)
@@ -116,15 +133,18 @@ _GEAR_SOLIDS: dict[str, Solid] = {}   # built once per gear; planets share their
 def gear_solid(name: str) -> Solid:
     """The solid of gear `name` in its own frame: axis z, bottom face at z = 0."""
     if name not in _GEAR_SOLIDS:
-        _GEAR_SOLIDS[name] = spur_gear(GEARS[name])
+        gear = GEARS[name]
+        _GEAR_SOLIDS[name] = rack_bar(gear) if "rack" in gear else spur_gear(gear)
     return _GEAR_SOLIDS[name]
 
 
 def pose(name: str, angle: float) -> tuple[float, float, float]:
     """(x, y, turn in deg) of body `name` at input angle `angle` (deg): it turns by its
-    ratio times the angle; a planet's axis rides round with its carrier."""
+    ratio times the angle (a rack slides instead); a planet's axis rides round with its carrier."""
     body = BODIES[name]
     x, y = body["axis"]
+    if "slide" in body:   # a rack
+        return x + body["slide"] * angle, y, 0.0
     if "orbit" in body:
         carrier_name, radius, start = body["orbit"]
         centre = BODIES[carrier_name]
