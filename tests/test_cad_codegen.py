@@ -74,7 +74,7 @@ train bevel_compound {
 """
 
 
-# a small helical pair (16 and 17 teeth, module 1 mm, 6 mm face), built with the pasted script
+# a small helical pair (16 and 17 teeth, module 1 mm, 6 mm face), a readable script
 SMALL_HELICAL = """
 train small_helical {
     module 1mm
@@ -104,11 +104,12 @@ def _component_example(path: Path) -> str:
             f"  module 2mm\n  ground frame\n  {example.removeprefix('// example:').strip()}\n}}\n")
 
 
-SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear", "spur_rack")
+SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear", "spur_rack", "small_helical")
 """The cases the suite rebuilds: the seed planetary (spur sun and planets, an internal
-ring, a carrier with pins), the seed three-link pair and a spur rack and pinion, all
-readable scripts. Every other case (compound bodies, shafts, the eight-speed automatic, and the
-trains that still get the pasted script: noncircular, strain wave, helical, helical rack, bevel) is
+ring, a carrier with pins), the seed three-link pair, a spur rack and pinion and a small
+helical pair, all readable scripts. Every other case (compound bodies, shafts, the
+eight-speed automatic, the seed helical pair, and the trains that still get the pasted
+script: noncircular, strain wave, herringbone, helical rack, bevel) is
 rebuilt by benchmarks/sweeps/test_cad_sweeps.py."""
 
 
@@ -146,8 +147,26 @@ def measure(shape: object) -> dict[str, object]:
     from OCP.BRepBndLib import BRepBndLib
     from OCP.BRepGProp import BRepGProp
     from OCP.GProp import GProp_GProps
+    from OCP.BRepAdaptor import BRepAdaptor_Surface
+    from OCP.GeomAbs import GeomAbs_BSplineSurface
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
     props = GProp_GProps()
-    BRepGProp.VolumeProperties_s(shape, props)
+    # OCCT's fixed Gauss rule misreads solids bounded by B-spline surfaces: 0.13 % on
+    # gearlang's own 12-tooth helical pinion, 1.8e-5 on a readable script's lofted 16-tooth
+    # one, against section area x face width (exact for a twisted prism), which the adaptive
+    # rule meets to 2e-8 and 7e-9. On prisms (spur gears, racks) the adaptive rule has not
+    # converged at 1e-9 (5e-5 off, 1e-4 at 1e-7) and the fixed rule is right: each is used
+    # where it holds, on both sides alike.
+    faces, bspline = TopExp_Explorer(shape, TopAbs_FACE), False
+    while faces.More() and not bspline:
+        bspline = BRepAdaptor_Surface(TopoDS.Face(faces.Current())).GetType() == GeomAbs_BSplineSurface
+        faces.Next()
+    if bspline:
+        BRepGProp.VolumeProperties_s(shape, props, 1e-9)
+    else:
+        BRepGProp.VolumeProperties_s(shape, props)
     centre = props.CentreOfMass()
     box = Bnd_Box()
     BRepBndLib.AddOptimal_s(shape, box, False, False)
@@ -333,17 +352,15 @@ def test_a_misphased_gear_is_caught(scripts: Scripts) -> None:
     assert volume <= VOLUME_REL and place <= PLACE_MM, (volume, place)
 
 
-def test_a_helical_train_gets_the_pasted_script() -> None:
-    """build123d's twisted extrusion came within 1.5e-6 of gearlang's helicoid in volume on
-    the seed helical pair, 1.5e-5 on the 16/17-tooth pair, but 0.2 % off on a 12-tooth
-    pinion (against section area x face width, which gearlang's meets to 2e-9). A loft
-    through the outline turned every 2 deg meets section area x face width to 7e-9 on the
-    16-tooth pinion by adaptive integration, but `measure`'s fixed Gauss rule reads it
-    1.8e-5 off (5e-5 with 5 deg steps), and the adaptive rule misreads the spur prisms by
-    5e-5, so helical trains (and a helical rack) keep the script carrying gearlang's CAD
-    code; the spur pair and a spur rack get the readable one."""
+def test_a_herringbone_train_gets_the_pasted_script() -> None:
+    """Helical and spur pairs and a spur rack get the readable script (a helical gear is
+    lofted along its helix); a herringbone pair (its two lofts would have to be fused: 80 s)
+    and a helical rack (sheared) keep the script carrying gearlang's CAD code."""
     spur = SMALL_HELICAL.replace("helix 20deg", "").replace(", hand = right", "").replace(", hand = left", "")
-    for source, readable in ((SMALL_HELICAL, False), (spur, True), (HELICAL_RACK, False), (SPUR_RACK, True)):
+    herringbone = SMALL_HELICAL.replace("hand = right", "hand = right, herringbone").replace(
+        "hand = left", "hand = left, herringbone")
+    for source, readable in ((SMALL_HELICAL, True), (spur, True), (herringbone, False),
+                             (HELICAL_RACK, False), (SPUR_RACK, True)):
         model = _compile(source)
         text = write_script(prepare(model, model.trains[0]))
         assert ("def involute(gear: dict, t: float)" in text) is readable
@@ -411,7 +428,7 @@ def test_script_is_standalone_readable_and_deterministic(planetary_script: Path,
     assert imported == {"math", "sys", "argparse", "build123d"}, imported
     functions = [node.name for node in tree.body if isinstance(node, python_ast.FunctionDef)]
     assert functions == ["involute", "half_space", "tooth_space", "outline", "section", "spur_gear",
-                         "rack_bar", "cylinder", "carrier", "gear_solid", "pose", "body_solid",
+                         "helical_gear", "rack_bar", "cylinder", "carrier", "gear_solid", "pose", "body_solid",
                          "build_parts", "main"]
     assert not [node for node in tree.body if isinstance(node, python_ast.ClassDef)]
     for needle in ("TRAIN = 'egt'", "ANGLE = 0.0", "'sun': dict(\n        teeth=30, module=2.0",

@@ -1,9 +1,9 @@
 """`gearlang codegen`: a standalone build123d script that rebuilds what `gearlang cad` builds.
 
-A train of spur gears (external and internal) and spur racks on bodies, carriers and shafts
-gets the readable script (`readable`: parameters, then one plain build123d function per
-kind of solid, the involute written as its equation); any other train (helical racks, bevel,
-noncircular, helical and herringbone gears, a strain wave drive) still gets the script
+A train of spur gears (external and internal), external helical gears and spur racks on
+bodies, carriers and shafts gets the readable script (`readable`: parameters, then one plain
+build123d function per kind of solid, the involute written as its equation); any other
+train (helical racks and rings, bevel, noncircular, herringbone gears, a strain wave drive) still gets the script
 that carries gearlang's own CAD code (`pasted`), until those kinds have readable functions.
 """
 

@@ -1,7 +1,8 @@
 """The readable script of a cylindrical train: parameters, then plain build123d functions.
 
-Written for trains whose gears are all external or internal spur gears or spur racks,
-on bodies, carriers and shafts (every example but the helical, noncircular and strain wave ones); `supported`
+Written for trains whose gears are all external or internal spur gears, external helical
+gears or spur racks, on bodies, carriers and shafts (every example but the noncircular and
+strain wave ones); `supported`
 says whether a layout is one. The parameter block holds every gear's tooth data and
 the exact profile numbers gearlang derives (base radius, the involute's polar angle and
 roll angles, the root fillet's points), and every body instance's axis, ratio, phases
@@ -17,7 +18,7 @@ from gearlang.cad.layout.placement import Layout, Placement
 from gearlang.cad.profiles.involute import half_profile
 from gearlang.cad.solids.assembly import body_colours, carrier_size, hub_size, shaft_size
 from gearlang.cad.solids.bevel_case import case_size
-from gearlang.cad.solids.cylindrical import rim_radius
+from gearlang.cad.solids.cylindrical import levels, rim_radius
 from gearlang.cad.solids.rack import rack_phase
 from gearlang.cad.spec import MM, GearSpec
 from gearlang.model import BodyKind, GearKind
@@ -26,8 +27,8 @@ FLANK_POINTS = 40   # a cubic spline through 40 Chebyshev points keeps within 1e
 
 
 def supported(layout: Layout) -> bool:
-    """True when every solid of `layout` is a spur gear (external or internal), a spur
-    rack alone on its body, a hub, a carrier plate with pins or a shaft."""
+    """True when every solid of `layout` is a spur gear (external or internal), an external
+    helical gear (not herringbone), a spur rack alone on its body, a hub, a carrier plate with pins or a shaft."""
     if layout.cones or layout.noncircular or layout.waves:
         return False
     if any(s.herringbone for s in layout.specs.values()):
@@ -35,10 +36,10 @@ def supported(layout: Layout) -> bool:
     if any(len(p.gears) > 1 and any(layout.train.gears[g].kind is GearKind.RACK for g in p.gears)
            for p in layout.bodies.values()):
         return False   # a rack shares no body: body_solid would turn it on a hub
-    if any(s.helix for s in layout.specs.values()):
-        # build123d's twisted extrusion (a pipe shell) came within 1.5e-6 of gearlang's
-        # helicoid on the seed helical pair but 0.2 % off in volume on a 12-tooth pinion
-        return False
+    helical = [s for s in layout.specs.values() if s.helix]
+    racks = [g for g in layout.specs if layout.train.gears[g].kind is GearKind.RACK]
+    if helical and (racks or any(s.internal for s in helical)):
+        return False   # helical rings and (sheared) helical racks are not written readably yet
     return not any(p.kind is BodyKind.CARRIER and case_size(layout, p) is not None
                    for p in layout.bodies.values())
 
@@ -86,6 +87,9 @@ def _gear_lines(name: str, spec: GearSpec) -> list[str]:
         fields.append(f"rim_radius={_number(rim_radius(spec))}")
     fields += [f"flank_angle={_number(profile.flank_base_angle)}", f"sense={profile.flank_sense}",
                f"roll=({_number(roll[0])}, {_number(roll[1])})", f"flank_points={FLANK_POINTS}"]
+    if spec.helix:
+        turns = ", ".join(f"({_number(z)}, {_number(math.degrees(a))})" for z, a in levels(spec))
+        fields.append(f"helix=({turns})")
     lines = _wrapped(f"    {name!r}: dict(", fields)
     lines[-1] = lines[-1].removesuffix("),") + ","
     lines.append("        fillet=[")
@@ -149,6 +153,12 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
              "# roll[1] (tip end), drawn through flank_points points; fillet: the root fillet's",
              "# points from the root circle to the flank (the tooth space centred on +x).",
              "GEARS = {"]
+    if any(spec.helix for spec in layout.specs.values()):
+        lines[-1:-1] = [
+            "# A helical gear's module and pressure angle are normal; its profile is the transverse",
+            "# section (r = z m / (2 cos beta), alpha the transverse angle). helix: the (z mm, turn",
+            "# deg) of its bottom and top sections, turn = z tan(beta) / r (Eq. 1.9): the flanks are",
+            "# helicoids, lofted through the section turned every HELIX_STEP degrees."]
     if any(train.gears[g].kind is GearKind.RACK for g in layout.specs):
         lines[-1:-1] = [
             "# A rack: module, pressure angle, addendum and dedendum as above, allowance: the tooth",

@@ -2,8 +2,9 @@
 
 The functions read the parameter block `readable.parameters` writes above them (GEARS,
 BODIES, ANGLE); they are plain build123d: the involute flank from its equation, the
-root fillet through the points gearlang computed, one outline per gear extruded (spur)
-or, as a hole in a rim, extruded (internal), racks as a polygon extruded, carriers,
+root fillet through the points gearlang computed, one outline per gear extruded (spur),
+lofted through sections turned along the helix (helical) or, as a hole in a rim,
+extruded (internal), racks as a polygon extruded, carriers,
 hubs and shafts as cylinders, every body placed with Pos and Rot.
 """
 
@@ -96,6 +97,22 @@ def spur_gear(gear: dict) -> Solid:
     return Solid.extrude(section(gear), (0, 0, gear["face_width"]))
 
 
+HELIX_STEP = 3.0   # deg of turn between lofted sections: the loft keeps within 1e-8 of the helicoid
+
+
+def helical_gear(gear: dict) -> Solid:
+    """A helical gear: the outline lofted from its bottom section to its top one through
+    copies turned along the helix (Eq. 1.9) every HELIX_STEP degrees at most, less the bore."""
+    wire = outline(gear)
+    (z0, a0), (z1, a1) = gear["helix"]
+    n = max(2, math.ceil(abs(a1 - a0) / HELIX_STEP))
+    solid = Solid.make_loft([Pos(0, 0, z0 + (z1 - z0) * i / n) * wire.rotate(Axis.Z, a0 + (a1 - a0) * i / n)
+                             for i in range(n + 1)])
+    if gear["bore"] > 0:
+        solid = solid - cylinder(gear["bore"] / 2, z0, z1 - z0)
+    return solid
+
+
 def rack_bar(gear: dict) -> Solid:
     """A basic rack, pitch line on y = 0, teeth toward +y: trapezoidal teeth (flanks at the
     pressure angle) of pitch p = pi m on a bar 3 m deep below the root line, extruded."""
@@ -134,7 +151,8 @@ def gear_solid(name: str) -> Solid:
     """The solid of gear `name` in its own frame: axis z, bottom face at z = 0."""
     if name not in _GEAR_SOLIDS:
         gear = GEARS[name]
-        _GEAR_SOLIDS[name] = rack_bar(gear) if "rack" in gear else spur_gear(gear)
+        kind = rack_bar if "rack" in gear else helical_gear if "helix" in gear else spur_gear
+        _GEAR_SOLIDS[name] = kind(gear)
     return _GEAR_SOLIDS[name]
 
 
