@@ -134,6 +134,9 @@ def _cases(sample: bool = False) -> list:
             continue
         cases.append(pytest.param(name, "", id=f"{name}[{tag}]", marks=pytest.mark.skip(reason=skip)))
     cases += [pytest.param("small_helical", SMALL_HELICAL, id="inline-small-helical"),
+              # the pinion OCCT's fixed Gauss rule misread by 0.13 % (see measure)
+              pytest.param("helical_12", SMALL_HELICAL.replace("teeth = 16", "teeth = 12").replace(
+                  "small_helical", "helical_12"), id="inline-12-tooth-helical"),
               pytest.param("helical_rack", HELICAL_RACK, id="inline-helical-rack"),
               pytest.param("spur_rack", SPUR_RACK, id="inline-spur-rack"),
               pytest.param("bevel_compound", BEVEL_COMPOUND, id="inline-bevel-75deg-compound")]
