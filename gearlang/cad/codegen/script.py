@@ -2,8 +2,9 @@
 
 The functions read the parameter block `readable.parameters` writes above them (GEARS,
 BODIES, ANGLE); they are plain build123d: the involute flank from its equation, the
-root fillet through the points gearlang computed, one outline per gear extruded (spur)
-or, as a hole in a rim, extruded (internal), carriers,
+root fillet through the points gearlang computed, one outline per gear extruded (spur),
+lofted through sections turned along the helix (helical) or, as a hole in a rim,
+extruded (internal), racks as a polygon extruded, carriers,
 hubs and shafts as cylinders, every body placed with Pos and Rot.
 """
 
@@ -96,6 +97,39 @@ def spur_gear(gear: dict) -> Solid:
     return Solid.extrude(section(gear), (0, 0, gear["face_width"]))
 
 
+HELIX_STEP = 3.0   # deg of turn between lofted sections: the loft keeps within 1e-8 of the helicoid
+
+
+def helical_gear(gear: dict) -> Solid:
+    """A helical gear: the outline lofted from its bottom section to its top one through
+    copies turned along the helix (Eq. 1.9) every HELIX_STEP degrees at most, less the bore."""
+    wire = outline(gear)
+    (z0, a0), (z1, a1) = gear["helix"]
+    n = max(2, math.ceil(abs(a1 - a0) / HELIX_STEP))
+    solid = Solid.make_loft([Pos(0, 0, z0 + (z1 - z0) * i / n) * wire.rotate(Axis.Z, a0 + (a1 - a0) * i / n)
+                             for i in range(n + 1)])
+    if gear["bore"] > 0:
+        solid = solid - cylinder(gear["bore"] / 2, z0, z1 - z0)
+    return solid
+
+
+def rack_bar(gear: dict) -> Solid:
+    """A basic rack, pitch line on y = 0, teeth toward +y: trapezoidal teeth (flanks at the
+    pressure angle) of pitch p = pi m on a bar 3 m deep below the root line, extruded."""
+    m, alpha = gear["module"], math.radians(gear["pressure_angle"])
+    x0, count = gear["rack"]
+    p = math.pi * m
+    w = p / 4 - gear["allowance"] / 2   # half the tooth thickness on the pitch line
+    ha, hf = gear["addendum"] * m, gear["dedendum"] * m
+    xs = [x0 + (k - count // 2) * p for k in range(count)]
+    corners = [(xs[0] - p / 2, -hf - 3 * m), (xs[-1] + p / 2, -hf - 3 * m), (xs[-1] + p / 2, -hf)]
+    for xc in reversed(xs):
+        corners += [(xc + w + hf * math.tan(alpha), -hf), (xc + w - ha * math.tan(alpha), ha),
+                    (xc - w + ha * math.tan(alpha), ha), (xc - w - hf * math.tan(alpha), -hf)]
+    corners.append((xs[0] - p / 2, -hf))
+    return Solid.extrude(Face(Wire.make_polygon(corners)), (0, 0, gear["face_width"]))
+
+
 def cylinder(radius: float, z0: float, height: float) -> Solid:
     """A cylinder on the z axis from z0 up: a hub, shaft, carrier plate or pin."""
     return Pos(0, 0, z0) * Solid.make_cylinder(radius, height)
@@ -116,15 +150,19 @@ _GEAR_SOLIDS: dict[str, Solid] = {}   # built once per gear; planets share their
 def gear_solid(name: str) -> Solid:
     """The solid of gear `name` in its own frame: axis z, bottom face at z = 0."""
     if name not in _GEAR_SOLIDS:
-        _GEAR_SOLIDS[name] = spur_gear(GEARS[name])
+        gear = GEARS[name]
+        kind = rack_bar if "rack" in gear else helical_gear if "helix" in gear else spur_gear
+        _GEAR_SOLIDS[name] = kind(gear)
     return _GEAR_SOLIDS[name]
 
 
 def pose(name: str, angle: float) -> tuple[float, float, float]:
     """(x, y, turn in deg) of body `name` at input angle `angle` (deg): it turns by its
-    ratio times the angle; a planet's axis rides round with its carrier."""
+    ratio times the angle (a rack slides instead); a planet's axis rides round with its carrier."""
     body = BODIES[name]
     x, y = body["axis"]
+    if "slide" in body:   # a rack
+        return x + body["slide"] * angle, y, 0.0
     if "orbit" in body:
         carrier_name, radius, start = body["orbit"]
         centre = BODIES[carrier_name]
