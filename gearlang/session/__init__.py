@@ -24,7 +24,7 @@ import os
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Generic, Hashable, Iterable, TypeVar
+from typing import Any, Callable, Generic, Hashable, Iterable, TypeVar
 from urllib.parse import unquote, urlparse
 
 from gearlang.analysis.api import analyze_model, analyze_train
@@ -285,21 +285,9 @@ class Session:
                                         shape(train, KINEMATICS_IGNORE))
             except Unmappable:
                 key = None
-            cached = self._kinematics.get(key) if key is not None else None
-            if cached is not None:
-                try:
-                    return transplant(cached.result, cached.model, train, cached.texts,
-                                      sources, edited=True, pairs=pairs)
-                except Unmappable:
-                    pass
-            analysis = analyze_train(train, budget)
-            if key is not None and budget.numeric is None and not budget.fell_back:
-                try:   # a copy before the other rooms fill its lists in
-                    self._kinematics.put(key, _Analysed(train, texts, transplant(
-                        analysis, train, train, {}, {})))
-                except Unmappable:   # a part that cannot be copied: not kept, still right
-                    pass
-            return analysis
+            return _reused(self._kinematics, key, train, texts, sources, pairs,
+                           lambda: analyze_train(train, budget),
+                           lambda: budget.numeric is None and not budget.fell_back)
 
         return kinematics
 
@@ -316,21 +304,8 @@ class Session:
                                                     shape(train, ignore))
             except Unmappable:
                 key = None
-            cached = self._checks.get(key) if key is not None else None
-            if cached is not None:
-                try:
-                    return transplant(cached.result, cached.model, train, cached.texts,
-                                      sources, edited=True, pairs=pairs)
-                except Unmappable:
-                    pass
-            found = function(train, analysis)
-            if key is not None:
-                try:
-                    self._checks.put(key, _Analysed(train, texts,
-                                                    transplant(found, train, train, {}, {})))
-                except Unmappable:   # a part that cannot be copied: not kept, still right
-                    pass
-            return found
+            return _reused(self._checks, key, train, texts, sources, pairs,
+                           lambda: function(train, analysis), lambda: True)
 
         return check
 
@@ -381,3 +356,25 @@ def _fingerprint(files: list[LoadedFile]) -> tuple:
 def _finding(d: Diagnostic) -> tuple:
     """A loader diagnostic as a key: an import that fails, or stops failing, is a change."""
     return (d.code, d.message, d.span.file if d.span else None, d.span.start if d.span else None)
+
+
+def _reused(store: Any, key: Hashable | None, train: Train, texts: dict, sources: dict,
+            pairs: dict, compute: Callable[[], Any], keep: Callable[[], bool]) -> Any:
+    """A stage's result from `store` moved onto `train`'s spans, or `compute()`d and, when
+    `keep()`, stored as a copy taken before the other rooms fill its lists in; a part that
+    cannot be copied or moved (Unmappable) is computed again, never an error."""
+    cached = store.get(key) if key is not None else None
+    if cached is not None:
+        try:
+            return transplant(cached.result, cached.model, train, cached.texts,
+                              sources, edited=True, pairs=pairs)
+        except Unmappable:
+            pass
+    result = compute()
+    if key is not None and keep():
+        try:
+            store.put(key, _Analysed(train, texts, transplant(result, train, train, {}, {})))
+        except Unmappable:
+            pass
+    return result
+
