@@ -24,10 +24,11 @@ from gearlang.frontend import compile_file  # noqa: E402
 FILES = gear_files(EXAMPLES)
 NOT_BUILT: dict[str, str] = {}   # file name -> the code that refuses it (docs/errors/cad.md);
 # none now: the worm reducer builds (tests/test_worm_cad.py)
-SAMPLE = ("planetary.gear", "helical.gear", "harmonic.gear", "noncircular.gear", "bicycle_hub.gear")
+SAMPLE = ("planetary.gear", "helical.gear", "harmonic.gear", "bicycle_hub.gear")
 """The examples the suite builds (carrier and planets, helical, a deformed flexspline, a
-noncircular pair, a stdlib component's sets); benchmarks/sweeps/test_cad_sweeps.py builds
-and exports every example."""
+stdlib component's sets; the noncircular example's elliptic pair is built in
+tests/test_cad_noncircular.py); benchmarks/sweeps/test_cad_sweeps.py builds and exports
+every example."""
 SAMPLE_FILES = [path for path in FILES if path.name in SAMPLE]
 EXPORTED = [EXAMPLES / "reducer.gear", EXAMPLES / "seed" / "harmonic.gear"]
 """Exported to STEP by the command in the suite: a compound train, and the strain wave drive

@@ -247,6 +247,22 @@ def test_the_example_meshes_in_occt(example) -> None:
     assert not report.ok and report.figures.relative_overlap > 1e-5
 
 
+@pytest.mark.cad
+def test_the_elliptic_pair_builds_valid_closed_solids(example) -> None:
+    """Both gears of the example's elliptic pair, built whole, are valid closed solids (the
+    mundo pair is built by benchmarks/sweeps/test_cad_sweeps.py with every example)."""
+    pytest.importorskip("OCP")
+    from gearlang.cad.checks.verify import check_solid
+    from gearlang.cad.solids.assembly import build_parts
+    _, layouts = example
+    layout = layouts["elliptic_pair"]
+    parts = {p.name: p for p in build_parts(layout, 0.3)}
+    assert {"a", "b"} <= set(parts)
+    for name in ("a", "b"):
+        check = check_solid(parts[name].shape)
+        assert check.valid and check.closed and check.volume > 0, name
+
+
 def test_the_output_gear_can_be_the_input() -> None:
     """`analyze { input b ... }`: the input angle turns b; a follows with -v_o(v_a) = theta,
     checked against scipy's quadrature of g = 1 + 3/10 cos v (v_o = v + 3/10 sin v)."""
