@@ -32,6 +32,7 @@ import time
 from fractions import Fraction as F
 
 from gearlang.frontend import compile_text
+from gearlang.limits import Limits, using
 from gearlang.search.compile import compile_problem
 from gearlang.search.engine import kernels
 from gearlang.search.run import search
@@ -217,7 +218,7 @@ def compiled(text: str):
     return train, problem, compile_s + kernel_s
 
 
-def gearlang_run(text: str, prepared=None, repeat: int = 1, **kwargs):
+def gearlang_run(text: str, prepared=None, repeat: int = 1, keep_all: bool = True, **kwargs):
     """The search `repeat` times (the same compiled problem): the median sweep wall and CPU
     seconds (the machine is shared), the last run's result."""
     train, problem, compile_s = prepared or compiled(text)
@@ -233,7 +234,7 @@ def gearlang_run(text: str, prepared=None, repeat: int = 1, **kwargs):
             if done == total:
                 sweep.append(time.perf_counter() - start)
                 cpus.append(time.process_time() - cpu)
-        result = search(train, problem, keep_all=True, progress=progress, **kwargs)
+        result = search(train, problem, keep_all=keep_all, progress=progress, **kwargs)
         walls.append(sweep[0] if sweep else result.seconds)
     problem.keep = keep
     CPU["sweep"] = statistics.median(cpus)
@@ -256,14 +257,33 @@ def values(result) -> set[tuple[int, ...]]:
     return {tuple(int(v) for v in c.values) for c in result.solutions}
 
 
+def paired(prepared, rounds: int) -> list[float]:
+    """Float loop CPU / sweep CPU, one ratio per round, the two run back to back in each
+    round (so a change of load or clock falls on both): the sweep is search() with no full
+    analysis (keep 0), as the float loop has none."""
+    train, problem, _ = prepared
+    keep, problem.keep = problem.keep, 0
+    ratios = []
+    for _ in range(rounds):
+        gc.collect()
+        cpu = time.process_time()
+        search(train, problem, keep_all=True)
+        sweep = time.process_time() - cpu
+        cpu = time.process_time()
+        split_float()
+        ratios.append((time.process_time() - cpu) / sweep)
+    problem.keep = keep
+    return sorted(ratios)
+
+
 def report(name: str, result, compile_s: float, sweep_s: float, verify_s: float) -> None:
     print(f"{name}: {result.size:,} candidates, {result.found} solutions; compile {compile_s:.2f} s, "
           f"sweep {sweep_s:.2f} s ({result.size / sweep_s:,.0f} candidates/s), verify "
           f"{len(result.designs)} designs {verify_s:.2f} s")
 
 
-def scaling(repeat: int = 3) -> None:
-    """The split ring with counts <= 400 in-process, then on LocalClusters of 1 and 2 workers:
+def scaling(repeat: int = 3, counts: int = 1000) -> None:
+    """The split ring with every count <= `counts` in-process, then on LocalClusters of 1 and 2 workers:
     sweep wall (best of `repeat`), and the CPU seconds each worker spent in the chunks
     (measured inside each task), whose split gives the speedup a core per worker would."""
     from distributed import Client
@@ -271,18 +291,22 @@ def scaling(repeat: int = 3) -> None:
     from gearlang.search.run import local_cluster
 
     sweeps, busiest = {}, {}
-    big = SPLIT.replace("150", "400")   # 5.9e7 candidates
-    prepared = compiled(big)
+    big = SPLIT.replace("150", str(counts))   # 9.7e8 candidates for 1000: about a second of CPU
+    with using(Limits(search_candidates=max(Limits().search_candidates, (counts - 11) ** 3))):
+        prepared = compiled(big)
     prepared[1].keep = 1                # one full analysis per run: the sweep is measured here
-    local, _, _, local_s, _ = gearlang_run(big, prepared, repeat=repeat)
-    print(f"split ring, counts <= 400: {local.size:,} candidates, {local.found} solutions; "
+    # timed as `gearlang search` runs (each chunk returns only what can still be among the
+    # kept designs); the whole solution sets are compared in one more run of each, untimed
+    local, _, _, local_s, _ = gearlang_run(big, prepared, repeat=repeat, keep_all=False)
+    every = values(gearlang_run(big, prepared)[0])
+    print(f"split ring, counts <= {counts}: {local.size:,} candidates, {len(every)} solutions; "
           f"in-process sweep {local_s:.3f} s ({local.size / local_s:,.0f} candidates/s, "
           f"CPU {CPU['sweep']:.3f} s)")
     for workers in (1, 2):
         cluster = local_cluster(workers)     # gearlang search --workers N makes the same
         client = Client(cluster)
-        gearlang_run(big, prepared, client=client)   # warm: each worker lambdifies once
-        runs = [gearlang_run(big, prepared, client=client) for _ in range(repeat)]
+        same = values(gearlang_run(big, prepared, client=client)[0]) == every   # also the warm-up
+        runs = [gearlang_run(big, prepared, client=client, keep_all=False) for _ in range(repeat)]
         r = runs[-1][0]
         sweep_s = sweeps[workers] = min(run[3] for run in runs)
         split = [min(run[0].cpu.get(p, 0.0) for run in runs) for p in sorted(r.cpu)]
@@ -292,7 +316,7 @@ def scaling(repeat: int = 3) -> None:
         print(f"  LocalCluster {workers} worker(s): sweep {sweep_s:.3f} s (best of {repeat}) "
               f"({r.size / sweep_s:,.0f} candidates/s); same designs: "
               f"{[d.params for d in r.designs] == [d.params for d in local.designs]}, "
-              f"same solutions: {values(r) == values(local)}")
+              f"same solutions: {same}")
         client.close()
         cluster.close()
     print(f"  1 -> 2 workers: {sweeps[1] / sweeps[2]:.2f}x in wall time, "
@@ -305,6 +329,10 @@ def main() -> None:
     parser.add_argument("--no-cluster", action="store_true")
     parser.add_argument("--skip-ladder-loop", action="store_true")
     parser.add_argument("--scaling-only", action="store_true", help="only the 1 -> 2 worker runs")
+    parser.add_argument("--counts", type=int, default=1000,
+                        help="the largest tooth count of the split ring run on 1 and 2 Dask workers")
+    parser.add_argument("--pairs", type=int, default=41,
+                        help="rounds of the split ring's sweep and float loop back to back")
     parser.add_argument("--repeat", type=int, default=5,
                         help="runs of each sweep and float loop (a third as many of the Fraction loops); "
                              "the median is reported")
@@ -313,8 +341,9 @@ def main() -> None:
     print("cores:", os.cpu_count())
 
     if args.scaling_only:
-        return scaling(args.repeat)
-    result, problem, c_s, s_s, v_s = gearlang_run(SPLIT, repeat=args.repeat)
+        return scaling(args.repeat, args.counts)
+    prepared = compiled(SPLIT)
+    result, problem, c_s, s_s, v_s = gearlang_run(SPLIT, prepared, repeat=args.repeat)
     report("split ring, gearlang in-process", result, c_s, s_s, v_s)
     frac, frac_s = best_of(max(1, args.repeat // 3), split_fraction)
     flo, flo_s = best_of(args.repeat, split_float)
@@ -326,9 +355,13 @@ def main() -> None:
     print(f"  CPU seconds: sweep {CPU['sweep']:.3f}, Fraction loop {CPU['split_fraction']:.3f}, float loop "
           f"{CPU['split_float']:.3f}: {CPU['split_fraction'] / CPU['sweep']:.1f}x and "
           f"{CPU['split_float'] / CPU['sweep']:.1f}x")
+    ratios = paired(prepared, args.pairs)
+    print(f"  float loop / sweep by CPU, {len(ratios)} rounds back to back: median "
+          f"{statistics.median(ratios):.1f}x (quartiles {ratios[len(ratios) // 4]:.1f}x, "
+          f"{ratios[3 * len(ratios) // 4]:.1f}x; min {ratios[0]:.1f}x)")
     print("  best:", [d.params for d in result.designs][:3])
     if not args.no_cluster:
-        scaling(args.repeat)
+        scaling(args.repeat, args.counts)
 
     result, problem, c_s, s_s, v_s = gearlang_run(CLOCK, repeat=args.repeat)
     report("clock motion work", result, c_s, s_s, v_s)

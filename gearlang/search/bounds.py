@@ -18,7 +18,7 @@ import numpy as np
 import sympy
 
 from gearlang.search.compile import Atom, exact_in_floats
-from gearlang.search.kernels import np_gcd
+from gearlang.search.kernels import fit, np_gcd
 from gearlang.search.space import Space
 
 
@@ -122,7 +122,7 @@ def find_bounds(atoms: Sequence[Atom], levels: Sequence[int], space: Space) -> l
 
 def _columns(bound: Bound, floats: list[np.ndarray], alive: int) -> list[np.ndarray]:
     values = bound.function(*[floats[r] for r in bound.reads])   # the sweep ignores float errors
-    return [np.broadcast_to(np.asarray(v, dtype=float), (alive,)) for v in values]
+    return [fit(np.asarray(v, dtype=float), (alive,)) for v in values]
 
 
 def _whole_values(value: np.ndarray) -> np.ndarray:

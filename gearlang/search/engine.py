@@ -25,7 +25,7 @@ from gearlang.search.bounds import Bound, find_bounds, interval
 from gearlang.search.compile import Atom, Problem
 from gearlang.search.space import CHUNK
 from gearlang.search.integers import Test, whole_test, whole_value
-from gearlang.search.kernels import (SLACK, as_fraction, evaluate_gcd, exact_kernel, margin_sign_kernel,
+from gearlang.search.kernels import (SLACK, as_fraction, evaluate_gcd, exact_kernel, fit, margin_sign_kernel,
                                      numpy_kernel, numpy_pair_kernel)
 
 SMALL_FRONT = 2000
@@ -154,10 +154,10 @@ def _prune(atom: Atom, value: Any, columns: list[np.ndarray], alive: int) -> np.
     """The float test of one atom over the alive candidates (True: keep for the exact test);
     None when every one passes."""
     if atom.kind == "integer":
-        v = np.broadcast_to(value(*columns), (alive,))
+        v = fit(value(*columns), (alive,))
         ok = np.isfinite(v) & (np.abs(v - np.rint(v)) <= SLACK * (1 + np.abs(v)))
     elif atom.whole:   # computed exactly in float64: the test itself, no slack
-        v = np.broadcast_to(value(*columns), (alive,))
+        v = fit(value(*columns), (alive,))
         ok = v > 0 if atom.strict else v >= 0
     else:
         v, s = value(*columns)

@@ -90,8 +90,16 @@ def numpy_kernel(expr: sympy.Expr, symbols: Sequence[sympy.Symbol]) -> Callable[
 
     def run(*arrays: np.ndarray) -> np.ndarray:
         out = np.asarray(function(*arrays), dtype=float)   # the sweep ignores float errors
-        return np.broadcast_to(out, np.shape(arrays[0])) if arrays else out
+        return fit(out, np.shape(arrays[0])) if arrays else out
     return run
+
+
+def fit(value: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """`value` spread to `shape` (a constant part of a kernel is a scalar); as it is when it
+    already has that shape (np.broadcast_to costs more than a small sweep's arithmetic)."""
+    if isinstance(value, np.ndarray) and value.shape == shape:
+        return value
+    return np.broadcast_to(value, shape)
 
 
 def numpy_pair_kernel(first: sympy.Expr, second: sympy.Expr,
@@ -104,8 +112,7 @@ def numpy_pair_kernel(first: sympy.Expr, second: sympy.Expr,
     def run(*arrays: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         a, b = function(*arrays)   # the sweep ignores float errors
         shape = shape_of(arrays)
-        return (np.broadcast_to(np.asarray(a, dtype=float), shape),
-                np.broadcast_to(np.asarray(b, dtype=float), shape))
+        return fit(np.asarray(a, dtype=float), shape), fit(np.asarray(b, dtype=float), shape)
     return run
 
 

@@ -146,6 +146,12 @@ class SchedulerUnreachable(Exception):
         self.address, self.cause = address, cause
 
 
+QUIET_WORKERS = {"distributed.worker.profile.enabled": False,
+                 "distributed.admin.system-monitor.gil.enabled": False}
+"""Dask's statistical profiler samples every worker thread each 10 ms and its GIL monitor
+each 1 ms: both take the GIL from the sweep, which is one Python thread's work."""
+
+
 def local_cluster(workers: int) -> Any:
     """A `distributed.LocalCluster` of single-threaded worker processes. Dask's nanny sets
     MALLOC_TRIM_THRESHOLD_ in its workers, which turns off glibc's adaptive mmap threshold:
@@ -156,7 +162,8 @@ def local_cluster(workers: int) -> Any:
 
     big = str(1 << 30)
     with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": big,
-                          "distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": big}):
+                          "distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": big,
+                          **QUIET_WORKERS}):
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                             dashboard_address=None)
 

@@ -10,6 +10,7 @@ every value of the rest, so a worker can prune level by level, as nested loops d
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from fractions import Fraction
 
 import numpy as np
@@ -35,7 +36,7 @@ class Axis:
     domain: Domain
     exact: tuple[Fraction, ...] | None    # None for a range (low + digit)
 
-    @property
+    @cached_property
     def size(self) -> int:
         if self.exact is None:
             return max(0, int(self.domain.high) - int(self.domain.low) + 1)  # type: ignore[arg-type]
@@ -73,7 +74,7 @@ class Space:
 
     axes: tuple[Axis, ...]
 
-    @property
+    @cached_property
     def size(self) -> int:
         total = 1
         for a in self.axes:
@@ -82,10 +83,14 @@ class Space:
 
     def digits(self, index: int) -> tuple[int, ...]:
         out = []
-        for a in reversed(self.axes):
-            index, digit = divmod(index, a.size)
+        for size in self._sizes_last_first:
+            index, digit = divmod(index, size)
             out.append(digit)
         return tuple(reversed(out))
+
+    @cached_property
+    def _sizes_last_first(self) -> tuple[int, ...]:
+        return tuple(a.size for a in reversed(self.axes))
 
     def values(self, index: int) -> tuple[Fraction, ...]:
         return tuple(a.value(d) for a, d in zip(self.axes, self.digits(index)))
@@ -99,7 +104,7 @@ class Space:
             columns.append(a.floats(digit))
         return list(reversed(columns))
 
-    @property
+    @cached_property
     def split(self) -> int:
         """The fewest leading axes whose every value leaves a unit of at most CHUNK, and
         at least MIN_CHUNKS units where the axes allow (work to share)."""
@@ -111,7 +116,7 @@ class Space:
             units *= a.size
         return len(self.axes)
 
-    @property
+    @cached_property
     def unit(self) -> int:
         """Candidates in one unit: the product of the axes after `split`."""
         total = 1
