@@ -90,3 +90,27 @@ def test_analyze_writes_the_report_whole(tmp_path: Path) -> None:
     text = out.read_text(encoding="utf-8")
     assert text.startswith("#") and "5/17" in text      # the ring-held ratio N_s/(N_s + N_r) = 30/102
     assert _left_over(tmp_path, {"r.md"}) == []
+
+
+def test_search_results_and_designs_are_written_whole(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """`search -o` and `--write DIR` go through gearlang.atomic: a write that fails half way
+    (the disk fills after some bytes) leaves the results from before as they were."""
+    spec = Path(__file__).resolve().parent.parent / "examples" / "planetary_search.gear"
+    out = tmp_path / "results.json"
+    out.write_text("previous results", encoding="utf-8")
+    real = Path.write_bytes
+
+    def full_disk(self: Path, data: bytes) -> int:
+        real(self, bytes(data)[:10])
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Path, "write_bytes", full_disk)
+    assert main(["search", str(spec), "--keep", "1", "-o", str(out)]) == 1     # cannot-write-report
+    assert out.read_text(encoding="utf-8") == "previous results"
+    assert _left_over(tmp_path, {"results.json"}) == []
+    monkeypatch.setattr(Path, "write_bytes", real)
+    designs = tmp_path / "designs"
+    assert main(["search", str(spec), "--keep", "1", "-o", str(out), "--write", str(designs)]) == 0
+    assert '"Ns": 12' in out.read_text(encoding="utf-8")       # the best: 12/30/3, ring 72 (docs/language.md)
+    written = sorted(p.name for p in designs.iterdir())
+    assert written and all(n.endswith(".gear") and not n.startswith(".") for n in written)

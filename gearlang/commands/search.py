@@ -19,6 +19,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from gearlang.atomic import write_text
+
 from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, STDIN,
                                       compile_input, display_name, include_paths, internal_error,
                                       stdin_text, use_colour)
@@ -191,7 +193,7 @@ def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic],
         body = to_csv(result, problem) if output.lower().endswith(".csv") else \
             json.dumps(data, indent=2, ensure_ascii=False) + "\n"
         try:
-            Path(output).write_text(body, encoding="utf-8")
+            write_text(output, body)   # whole or not at all (gearlang.atomic)
         except OSError as exc:
             sys.stderr.write(render_all([error(
                 "cannot-write-report", f"cannot write the results to `{output}`: {exc.strerror or exc}",

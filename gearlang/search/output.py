@@ -12,6 +12,7 @@ from typing import Any
 import sympy
 
 from gearlang._version import __version__
+from gearlang.atomic import write_text
 from gearlang.model import Train
 from gearlang.search.compile import Problem
 from gearlang.search.run import Design, SearchResult
@@ -191,6 +192,6 @@ def write_designs(directory: str, text: str, train: Train, problem: Problem, res
         source, unfilled = filled_source(text, train, problem, design, number, path)
         missing += unfilled
         target = folder / f"{train.name}_{number:0{width}d}.gear"
-        target.write_text(source, encoding="utf-8")
+        write_text(target, source)   # whole or not at all (gearlang.atomic)
         written.append(str(target))
     return written, sorted(set(missing))
