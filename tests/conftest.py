@@ -44,6 +44,25 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
         shared = any(defs[-1].scope == "module" for defs in info.name2fixturedefs.values() if defs)
         if shared and not any(item.iter_markers("xdist_group")):
             item.add_marker(pytest.mark.xdist_group(item.module.__name__ if item.module else item.nodeid))
+    items.sort(key=_start_early)
+
+
+LONGEST_FIRST = (
+    "tests/fuzz/test_fuzz_oracle.py",   # its 475 trains take about 60 s of one core
+    "tests/test_packaging.py", "tests/fuzz/test_fuzz_mutations.py", "tests/test_cad_noncircular.py",
+    "tests/test_determinism.py", "tests/test_notebook.py", "tests/test_cad_refusals.py",
+    "tests/test_cad_assembly.py", "tests/test_cad_bevel.py", "tests/fuzz/test_fuzz_generated.py",
+    "tests/test_cad_examples.py", "tests/test_invariants.py",
+)
+"""Tests and modules of 10 s or more (measured in CI, pytest --durations), handed to the
+xdist workers first: a long one that starts last holds the whole run up while the other
+core idles (longest-first scheduling). Only the order changes, never what runs."""
+
+
+def _start_early(item: pytest.Item) -> int:
+    nodeid = item.nodeid
+    return next((rank for rank, prefix in enumerate(LONGEST_FIRST) if nodeid.startswith(prefix)),
+                len(LONGEST_FIRST))
 
 
 INTEGRAL_GUARD_SECONDS = 60.0
