@@ -49,6 +49,10 @@ EXTRA = {
                      "    revolute a, b -> frame\n    mesh a -- b\n}\n",
     "missing_ground": "train t {\n    module 2mm\n    gear a (teeth = 20); gear b (teeth = 40)\n"
                       "    revolute a, b -> frame\n    mesh a -- b\n}\n",
+    "series_not_imported": "param m in iso54_first\ntrain t {\n    ground frame\n"
+                           "    gear a (teeth = 20, module = m)\n    revolute a -> frame\n}\n",
+    "series_unknown": "param m in my_modules\ntrain t {\n    ground frame\n"
+                      "    gear a (teeth = 20, module = m)\n    revolute a -> frame\n}\n",
 }
 
 

@@ -135,3 +135,33 @@ def test_an_unreachable_scheduler_is_a_diagnostic(tmp_path: Path, capsys) -> Non
     assert main(["search", str(spec), "--scheduler", "tcp://127.0.0.1:1", "--color", "never"]) == 1
     err = capsys.readouterr().err
     assert "error[scheduler-unreachable]" in err and "--workers N" in err
+
+
+SERIES = """param m {domain} "module"
+param Ns in 12..40
+train t {{
+    ground frame
+    gear a (teeth = Ns, module = m)
+    gear b (teeth = 40, module = m)
+    revolute a, b -> frame
+    mesh a -- b
+    search {{ minimize center_distance(a -- b) }}
+}}
+"""
+
+
+@pytest.mark.parametrize("domain,fix", [
+    ("in iso54_first", "add `import std.series.iso54` at the top of the file"),
+    ("in my_modules", "declare it: `series my_modules = [1mm, 1.5mm, 2mm]`")])
+def test_a_domain_naming_no_series_says_where_one_comes_from_and_nothing_more(domain: str, fix: str) -> None:
+    """One diagnostic at the name (not "no parameter named", not a unit mismatch at every
+    use of the parameter), whose help says which import declares it when the stdlib does."""
+    text = SERIES.format(domain=domain)
+    errors = [d for d in compile_text(text).diagnostics if d.severity.value == "error"]
+    assert [d.code for d in errors] == ["unknown-name"]
+    assert errors[0].message == f"no series named `{domain.split()[1]}`"
+    assert (errors[0].span.line, errors[0].span.column) == (1, 12)
+    assert errors[0].help.startswith(fix)
+    fixed = "import std.series.iso54\n" + text if "iso54" in domain else \
+        "series my_modules = [1mm, 1.5mm, 2mm]\n" + text
+    assert _codes(fixed) == []

@@ -7,10 +7,13 @@ stays a free symbol for every other room; only `gearlang search` gives it values
 
 from __future__ import annotations
 
+import functools
+
 import sympy
 
 from gearlang import model as m
-from gearlang.diagnostics import Diagnostics, Label, error
+from gearlang._paths import stdlib_dir
+from gearlang.diagnostics import Diagnostic, Diagnostics, Label, error
 from gearlang.semantics.expressions import Evaluator, Value, kind_word
 from gearlang.syntax import ast
 
@@ -41,6 +44,9 @@ def build_domain(decl: ast.ParamDecl, evaluate: Evaluator, diagnostics: Diagnost
                 help=f"write the low end first: `param {name} in {high}..{low}`"))
             return None
         return m.Domain("range", low, high, (), "count", dom.span)
+    if isinstance(dom.items, ast.NameExpr) and evaluate.lookup(dom.items.ref) is None:
+        diagnostics.add(unknown_series(dom.items, name))
+        return None
     value = evaluate(dom.items)
     if not value.ok:
         return None
@@ -69,6 +75,30 @@ def build_domain(decl: ast.ParamDecl, evaluate: Evaluator, diagnostics: Diagnost
         return None
     unique = tuple(dict.fromkeys(i.expr for i in items))  # type: ignore[misc]
     return m.Domain("items", None, None, unique, items[0].kind, dom.span)
+
+
+def unknown_series(node: ast.NameExpr, name: str) -> Diagnostic:
+    """A domain names no series in scope: say which stdlib file declares it, if one does."""
+    series = node.ref.dotted
+    source = stdlib_series().get(series)
+    fix = (f"add `import {source}` at the top of the file (it declares {series})" if source else
+           f"declare it: `series {series} = [1mm, 1.5mm, 2mm]`, or list the values: "
+           f"`param {name} in [1mm, 1.5mm, 2mm]`")
+    return error("unknown-name", f"no series named `{series}`", node.span,
+                 label="not declared or imported here", help=fix)
+
+
+@functools.cache
+def stdlib_series() -> dict[str, str]:
+    """Each series the standard library declares, with the import that brings it in
+    (`iso54_first` -> `std.series.iso54`), read from stdlib/series/*.gear."""
+    found: dict[str, str] = {}
+    for path in sorted((stdlib_dir() / "series").glob("*.gear")):
+        for line in path.read_text(encoding="utf-8").splitlines():
+            words = line.split()
+            if len(words) > 1 and words[0] == "series":
+                found.setdefault(words[1].rstrip("=").strip(), f"std.series.{path.stem}")
+    return found
 
 
 def shown(value: Value) -> str:

@@ -169,7 +169,7 @@ class TrainElaborator:
             domain = build_domain(s, evaluate, self.diagnostics)
             acc.params[s.name.text] = m.Param(s.name.text, symbol, None, s.description or "",
                                               s.span, domain)
-            ctx.locals[s.name.text] = Value(symbol, domain.unit if domain else "count", s.name.span)
+            ctx.locals[s.name.text] = Value(symbol, domain.unit, s.name.span) if domain else poison(s.name.span)
             return
         value = evaluate(s.value) if s.value is not None else None
         acc.params[s.name.text] = m.Param(s.name.text, symbol, value.expr if value and value.ok else None,

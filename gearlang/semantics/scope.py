@@ -169,7 +169,8 @@ class ScopeBuilder:
         if decl.domain is not None:  # `param Ns in 12..60`: free, searched by `gearlang search`
             domain = build_domain(decl, evaluate, self.diagnostics)
             scope.params[name] = Param(name, symbol, None, decl.description or "", decl.span, domain)
-            scope.values[name] = Value(symbol, domain.unit if domain else "count", decl.name.span)
+            # a domain already diagnosed: its kind is unknown, so uses of it say nothing more
+            scope.values[name] = Value(symbol, domain.unit, decl.name.span) if domain else poison(decl.name.span)
             return
         if decl.value is None:
             scope.params[name] = Param(name, symbol, None, decl.description or "", decl.span)
