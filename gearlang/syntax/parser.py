@@ -27,6 +27,7 @@ from gearlang.diagnostics import Diagnostic, GearlangError, did_you_mean, error
 from gearlang.source import SourceFile
 from gearlang.syntax import ast
 from gearlang.syntax.build import Builder
+from gearlang.syntax.lexing import share_scanners
 
 
 MAX_SOURCE_CHARS = Limits().source_chars  # the default; current().source_chars is in force
@@ -51,8 +52,11 @@ _OPTIONS = dict(parser="lalr", lexer="contextual", propagate_positions=True,
 @lru_cache(maxsize=1)
 def parser() -> Lark:
     """The LALR parser of grammar/gearlang.lark, built once per process; its tables come
-    from the user's cache when an earlier process left them there (see `build_parser`)."""
-    return build_parser(grammar_file().read_text(encoding="utf-8"), cache_folder())
+    from the user's cache when an earlier process left them there (see `build_parser`),
+    and its parser states lex with one shared scanner (gearlang.syntax.lexing)."""
+    built = build_parser(grammar_file().read_text(encoding="utf-8"), cache_folder())
+    share_scanners(built)
+    return built
 
 
 def cache_folder() -> Path | None:
