@@ -176,7 +176,7 @@ def test_check_reports_a_bug_of_ours_as_internal_error(monkeypatch: pytest.Monke
                                                        capsys: pytest.CaptureFixture[str]) -> None:
     import gearlang.analysis.api as api
 
-    def broken(model):
+    def broken(model, *args, **kwargs):
         raise ZeroDivisionError("a bug")
 
     monkeypatch.setattr(api, "analyze_model", broken)

@@ -10,6 +10,7 @@ noncircular), each `(train, analysis) -> (list, list[Diagnostic])`.
 
 from __future__ import annotations
 
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Iterable
 
@@ -84,19 +85,22 @@ def analyze_compilation(compilation: Compilation, train: str | None = None) -> A
 def analyze_model(model: Model, trains_: Iterable[Train] | None = None,
                   kinematics: Callable[[Train, TrainBudget], TrainAnalysis] | None = None,
                   hook: Callable[[str, Callable, Train, TrainAnalysis], tuple] | None = None,
-                  ) -> AnalysisResult:
+                  report: bool = True) -> AnalysisResult:
     """Analyse every train of a compiled model (or only `trains_`): kinematics first, then
     the other rooms, each train within its symbolic budget (Limits.symbolic_seconds,
     gearlang.analysis.deadline). `kinematics`: what gives a train's kinematics in place of
     `analyze_train` (gearlang.session's, from its cache when the train's kinematic content
     is unchanged); `hook(slot, check, train, analysis)`: what runs one room's check while
-    the budget is symbolic (the session's, from its cache by what that check reads)."""
+    the budget is symbolic (the session's, from its cache by what that check reads).
+    `report=False` (`gearlang check`, which prints diagnostics only) leaves out what only
+    the report shows (analyze_train's `report`); every diagnostic is the same."""
+    own = partial(analyze_train, report=report)
     trains: list[TrainAnalysis] = []
     diagnostics: list[dg.Diagnostic] = []
     for train in model.trains if trains_ is None else trains_:
         budget = TrainBudget(current().symbolic_seconds)
         try:
-            analysis = (kinematics or analyze_train)(train, budget)
+            analysis = (kinematics or own)(train, budget)
         except _OutOfTime:   # not even its mobility: the train has no results to show
             diagnostics.extend(budget.diagnostics(train.name, train.span))
             continue
@@ -132,11 +136,13 @@ class _OutOfTime(Exception):
     """The mobility could not be found even with numbers: the train has no analysis."""
 
 
-def analyze_train(train: Train, budget: TrainBudget | None = None) -> TrainAnalysis:
+def analyze_train(train: Train, budget: TrainBudget | None = None, report: bool = True) -> TrainAnalysis:
     """The kinematics of one train: graph, mobility, closure, ratios, tables, statics.
 
     Each part runs under `budget` (a new one of Limits.symbolic_seconds by default, whose
-    note is then added here): symbolic while it lasts, then with numbers (deadline.py)."""
+    note is then added here): symbolic while it lasts, then with numbers (deadline.py).
+    `report=False`: without the parts no diagnostic and no other room reads (the speed
+    table and relation, the torque relations, the instant centres), for `gearlang check`."""
     own = budget is None
     budget = budget or TrainBudget(current().symbolic_seconds)
     built = budget.run("the equations", lambda: _equations(train))
@@ -174,18 +180,19 @@ def analyze_train(train: Train, budget: TrainBudget | None = None) -> TrainAnaly
                                          default=([], []))
         ta.states.extend(others)
         ta.diagnostics.extend(state_diags)
-    if mob.effective == 2:
+    if report and mob.effective == 2:
         ta.speed_table = budget.run("the speed table", engine.speed_table, default=[])
         ta.speed_relation = budget.run("the speed relation", engine.speed_relation)
-    ta.torque_relations = budget.run(
-        "the torque relations", lambda: train_torques(engine, mob.effective, ta.states), default=[])
+    if report:
+        ta.torque_relations = budget.run(
+            "the torque relations", lambda: train_torques(engine, mob.effective, ta.states), default=[])
     for index, block in enumerate(train.analyses, 1):
         if block.drives:
             moving, drive_diags = budget.run(
                 "the drives", lambda b=block, i=index: block_drives(engine, b, i), default=([], []))
             ta.motions.extend(moving)
             ta.diagnostics.extend(drive_diags)
-    if ta.speeds:
+    if report and ta.speeds:
         ta.instant_centers, ta.pitch_points, notes = budget.run(
             "the instant centres", lambda: _instant_centres(engine, train.analyses, ta),
             default=([], [], []))

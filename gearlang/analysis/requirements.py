@@ -107,14 +107,25 @@ def _ratio(measure: Measure, train: Train, analysis: Any, reduction: bool) -> Ex
     held = measure.option("held", ()) or measure.option("hold", ())
     held = (held,) if isinstance(held, str) else tuple(str(h) for h in held)
     state = measure.option("state")
+    state = None if state is None else str(state)
+    ratio = _asked(analysis, a, b, held, state)
     try:
-        ratio = analysis.ratio(a, b, held=held, state=None if state is None else str(state))
+        ratio = ratio or analysis.ratio(a, b, held=held, state=state)
     except KinematicsError as exc:  # wrong mobility, unknown member, a locked state
         raise Unavailable(f"cannot measure `{measure.function}`: {exc}", "error") from exc
     value = ratio.i if reduction else ratio.g
     if value is None:
         raise Unavailable(f"`{b}` stands still: the reduction is infinite", "error")
     return value
+
+
+def _asked(analysis: Any, input: str, output: str, held: tuple[str, ...], state: str | None) -> Any:
+    """The ratio an `analyze` block already asked the closure for with the very same input,
+    output, held members and state (the same call of TrainAnalysis.ratio), else None."""
+    for ratio in getattr(analysis, "ratios", None) or ():
+        if (ratio.input, ratio.output, tuple(ratio.held), ratio.state) == (input, output, held, state):
+            return ratio
+    return None
 
 
 def _pair(measure: Measure, train: Train, analysis: Any) -> Any:

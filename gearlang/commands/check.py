@@ -3,7 +3,10 @@
 `check` answers with every diagnostic `analyze` would print: the front end's, then, for a
 file that compiles, the analysis' own (kinematics, constraints, pairs, requirements: the
 hooks of gearlang.analysis.api), without rendering a report. `--deny warnings` makes any
-warning fail the check, for CI.
+warning fail the check, for CI. The parts of the analysis that only the report shows (speed
+table, torque relations, instant centres: no diagnostic comes from them) are not made; so a
+train whose symbolic budget would run out in one of them gets that `symbolic-timeout` note
+from `analyze` only (docs/limits.md).
 """
 
 from __future__ import annotations
@@ -46,7 +49,7 @@ def check_file(name: str, paths: list[Path]) -> Checked:
         compilation = compile_input(name, paths)  # `-`: imports resolve in the working folder
         checked.diagnostics.extend(compilation.diagnostics)
         if compilation.model is not None and not compilation.diagnostics.has_errors:
-            checked.diagnostics.extend(analyze_model(compilation.model).diagnostics)
+            checked.diagnostics.extend(analyze_model(compilation.model, report=False).diagnostics)
     except Exception as exc:  # noqa: BLE001 - a bug of ours must not show a traceback
         if os.environ.get("GEARLANG_DEBUG"):
             raise

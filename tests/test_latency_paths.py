@@ -1,0 +1,78 @@
+"""What a cold `check` and an analysis leave out or take from work already done, and that
+the answers stay exactly the same (issue 12, item 1).
+
+- `gearlang check` prints diagnostics only: the report's parts (speed table and relation,
+  torque relations, instant centres) are not made, and every diagnostic is the one
+  `analyze` prints (compared diagnostic by diagnostic, spans included);
+- a `require ratio(...)` that asks what an `analyze` block asked takes the block's ratio,
+  and its verdict is the one a fresh solve gives (checked against the hand value).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import sympy
+
+import gearlang
+from gearlang.analysis import api, requirements
+from gearlang.analysis.kinematics.states import Engine
+from gearlang.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+PLANETARY = ROOT / "examples" / "seed" / "planetary.gear"
+
+
+@pytest.mark.parametrize("name", ["seed/planetary.gear", "simpson_3speed.gear"])
+def test_check_leaves_out_the_report_parts_with_the_same_diagnostics(
+        name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    compilation = gearlang.compile(str(ROOT / "examples" / name))
+    full = api.analyze_model(compilation.model)
+    made: list[str] = []
+    for part in ("train_torques", "_instant_centres"):
+        real = getattr(api, part)
+        monkeypatch.setattr(api, part, lambda *a, _r=real, _p=part, **k: made.append(_p) or _r(*a, **k))
+    lean = api.analyze_model(compilation.model, report=False)
+    assert made == []
+    assert [d.to_json() for d in lean.diagnostics] == [d.to_json() for d in full.diagnostics]
+    for train in lean.trains:
+        assert not train.torque_relations and not train.instant_centers and not train.speed_table
+    assert any(t.torque_relations for t in full.trains)
+
+
+def test_the_check_command_makes_no_torque_relations(monkeypatch: pytest.MonkeyPatch,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    made: list[int] = []
+    real = api.train_torques
+    monkeypatch.setattr(api, "train_torques", lambda *a, **k: made.append(1) or real(*a, **k))
+    assert main(["check", str(PLANETARY), "--color", "never"]) == 0
+    assert made == []
+    assert main(["analyze", str(PLANETARY), "--format", "json"]) == 0
+    assert made == [1]
+    capsys.readouterr()
+
+
+def test_a_required_ratio_asked_by_a_block_is_not_solved_again(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The seed planetary's `require ratio(sun -> arm, held = [annulus]) == 5/17` asks what
+    its second `analyze` block asks: ring held, g = N_s / (N_s + N_r) = 30/102 = 5/17."""
+    result = gearlang.analyze(str(PLANETARY))
+    (train,) = result.trains
+    solved: list[tuple] = []
+    real = Engine.ratio
+    monkeypatch.setattr(Engine, "ratio", lambda self, *a, **k: solved.append(a) or real(self, *a, **k))
+    results, diagnostics = requirements.evaluate(train.train, train)
+    (ratio,) = [r for r in results if r.text.startswith("ratio")]
+    assert ratio.measured == sympy.Rational(30, 30 + 72) and ratio.satisfied is True
+    assert solved == [] and diagnostics == []
+
+
+def test_a_required_ratio_no_block_asked_is_solved() -> None:
+    """Arm held, sun in, ring out: g = -N_s / N_r = -30/72 = -5/12 (no block asks it)."""
+    text = PLANETARY.read_text(encoding="utf-8").replace(
+        "require ratio(sun -> arm, held = [annulus]) == 5/17",
+        "require ratio(sun -> annulus, held = [arm]) == -5/12")
+    result = gearlang.analyze(text)
+    (train,) = result.trains
+    (ratio,) = [r for r in train.requirements if r.text.startswith("ratio")]
+    assert ratio.measured == sympy.Rational(-30, 72) and ratio.satisfied is True
