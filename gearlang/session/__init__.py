@@ -251,8 +251,9 @@ class Session:
         if analysed is None:
             self.analyses_run += 1
             pairs: dict = {}   # the model walks of this analysis, shared by its transplants
-            analysed = analyze_model(model, chosen, kinematics=self._kinematics_of(sources, pairs),
-                                     hook=self._checks_of(sources, pairs))
+            keys: dict = {}    # and its stage keys: the kinematics' is circulating power's too
+            analysed = analyze_model(model, chosen, kinematics=self._kinematics_of(sources, pairs, keys),
+                                     hook=self._checks_of(sources, pairs, keys))
             if content is not None:
                 texts = {path: source.text for path, source in sources.items()}
                 self._contents.put(content, _Analysed(model, texts, analysed))
@@ -273,25 +274,22 @@ class Session:
             raise GearlangError(cached.diagnostics)
         return cached.tree
 
-    def _kinematics_of(self, sources: dict[str, SourceFile], pairs: dict):
+    def _kinematics_of(self, sources: dict[str, SourceFile], pairs: dict, keys: dict):
         """`analyze_train`, from the cache when a train of the same kinematic content (spans
         and KINEMATICS_IGNORE aside) was analysed: a face width or a requirement edited
         costs the other rooms' checks only. Only a wholly symbolic answer is kept."""
         texts = {path: source.text for path, source in sources.items()}
 
         def kinematics(train: Train, budget: TrainBudget) -> TrainAnalysis:
-            try:
-                key: Hashable | None = (self.include_paths, current(),
-                                        shape(train, KINEMATICS_IGNORE))
-            except Unmappable:
-                key = None
+            content = _content(keys, train, KINEMATICS_IGNORE)
+            key = None if content is None else (self.include_paths, current(), content)
             return _reused(self._kinematics, key, train, texts, sources, pairs,
                            lambda: analyze_train(train, budget),
                            lambda: budget.numeric is None and not budget.fell_back)
 
         return kinematics
 
-    def _checks_of(self, sources: dict[str, SourceFile], pairs: dict):
+    def _checks_of(self, sources: dict[str, SourceFile], pairs: dict, keys: dict):
         """Run a room's check (analysis.api.run_hooks), from the cache when it is in
         HOOK_IGNORE and a train equal in what it reads was checked: its (items, diagnostics)
         moved onto this train's spans."""
@@ -299,11 +297,8 @@ class Session:
 
         def check(slot: str, function: Any, train: Train, analysis: TrainAnalysis) -> tuple:
             ignore = HOOK_IGNORE.get(slot)
-            try:
-                key = None if ignore is None else (slot, self.include_paths, current(),
-                                                    shape(train, ignore))
-            except Unmappable:
-                key = None
+            content = None if ignore is None else _content(keys, train, ignore)
+            key = None if content is None else (slot, self.include_paths, current(), content)
             return _reused(self._checks, key, train, texts, sources, pairs,
                            lambda: function(train, analysis), lambda: True)
 
@@ -329,6 +324,19 @@ class Session:
         if compilation is None:
             compilation = self._compilations.put(key, compile_loaded(root, loader.diagnostics))
         return compilation, key, list(loader.files)
+
+
+def _content(keys: dict, train: Train, omit: frozenset[tuple[str, str]]) -> Hashable | None:
+    """`shape(train, omit)`, made once per analysis for each set left out (a walk of the
+    whole train: the kinematics and the circulating power leave out the same); None when
+    a part of the train has no content key (Unmappable: no reuse)."""
+    key = (id(train), omit)
+    if key not in keys:
+        try:
+            keys[key] = (train, shape(train, omit))   # the train held: its id stays its own
+        except Unmappable:
+            keys[key] = (train, None)
+    return keys[key][1]
 
 
 def _reached(root: LoadedFile | None) -> list[LoadedFile]:

@@ -9,6 +9,7 @@ pitch-line-speed.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import replace
 from typing import Any, Iterable
@@ -224,7 +225,7 @@ def _interference(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic
                 help=f"give `{mine.name}` more teeth or a positive profile shift, or use a stub "
                      f"tooth system")
             continue
-        sap = num(sympy.sqrt(t_mine.base_radius ** 2 + (r_w * sympy.sin(alpha) - part_other) ** 2))
+        sap = _active_start(t_mine.base_radius, r_w * sympy.sin(alpha), part_other)
         form = num(t_mine.form_radius())
         if sap < form - FORM_TOLERANCE * num(t_mine.module_n):
             yield warning(
@@ -235,6 +236,13 @@ def _interference(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic
                        f"at r = {form * 1000:.5g} mm: {(form - sap) * 1000:.3g} mm below it (the "
                        f"tolerance is {FORM_TOLERANCE:g} m_n)",),
                 help=f"add profile shift to `{mine.name}`, or shorten the tips of `{other.name}`")
+
+
+@functools.lru_cache(maxsize=1024, typed=True)
+def _active_start(base: Expr, rolling: Expr, part: Expr) -> float:
+    """The radius where contact starts, sqrt(r_b^2 + (r_w sin a_w - g)^2), by its exact
+    inputs: a twin set and every re-analysis of a session meet the same ones."""
+    return num(sympy.sqrt(base ** 2 + (rolling - part) ** 2))
 
 
 def _internal(pair: PairGeometry, pinion: Gear, ring: Gear) -> Iterable[Diagnostic]:

@@ -16,9 +16,9 @@ Conventions (ISO 21771 / KHK, stated once):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import functools
+from dataclasses import dataclass
+from typing import Any, Callable
 
 import mpmath
 import sympy
@@ -34,8 +34,15 @@ def inv(alpha: Expr) -> Expr:
 
 def is_num(*values: object) -> bool:
     """Whether every value is a concrete number (no free parameters)."""
-    return all(isinstance(v, (int, float)) or (isinstance(v, sympy.Basic) and v.is_number)
+    return all(isinstance(v, (int, float)) or (isinstance(v, sympy.Basic) and _is_number(v))
                for v in values)
+
+
+@functools.lru_cache(maxsize=8192)
+def _is_number(value: sympy.Basic) -> bool:
+    """`is_number` walks the whole expression; the pair geometry asks it of the same radii
+    and angles in every figure and check, and again in each re-analysis of a session."""
+    return bool(value.is_number)
 
 
 def num(value: Expr) -> float:
@@ -51,11 +58,13 @@ def _num(value: Expr) -> float:
     return float(sympy.N(value, _DPS))
 
 
+@functools.lru_cache(maxsize=4096, typed=True)
 def mp(value: Expr) -> mpmath.mpf:
     with mpmath.workdps(_DPS):
         return mpmath.mpf(str(sympy.N(value, _DPS)))
 
 
+@functools.lru_cache(maxsize=1024, typed=True)
 def solve_inv(target: Expr) -> Expr:
     """The angle a in (0, pi/2) with inv(a) = target, to 40 digits (Newton from Cheng's start)."""
     with mpmath.workdps(_DPS):
@@ -72,6 +81,26 @@ def transverse_pressure_angle(alpha_n: Expr, beta: Expr) -> Expr:
     if beta == 0:
         return alpha_n
     return sympy.atan(sympy.tan(alpha_n) / sympy.cos(beta))
+
+
+def _per_tooth(figure: Callable[[Any], Expr]) -> Callable[[Any], Expr]:
+    """Remember a figure of a ToothGeometry by the tooth's content, each field with its type
+    (2 and 2.0 stay apart): the same gear comes back in every pair it meshes in, in a twin
+    set and in each re-analysis of a session, and its sqrt and trig forms cost sympy's
+    assumptions each time."""
+    remembered: dict[tuple, Expr] = {}
+
+    @functools.wraps(figure)
+    def cached(tooth: Any) -> Expr:
+        key = tuple((type(v), v) for v in (getattr(tooth, f) for f in tooth.__slots__))
+        found = remembered.get(key)
+        if found is None:
+            if len(remembered) >= 4096:
+                remembered.clear()
+            found = remembered[key] = figure(tooth)
+        return found
+
+    return cached
 
 
 @dataclass(frozen=True, slots=True)
@@ -128,6 +157,7 @@ class ToothGeometry:
         """c = (h_f* - h_a*) m_n: the basic rack's tip-to-root gap."""
         return (self.dedendum_coeff - self.addendum_coeff) * self.module_n
 
+    @_per_tooth
     def undercut_depth(self) -> Expr:
         """How far the generating rack's addendum line passes the interference point,
         in metres: m_n (h_a* - x) - r sin^2 a_t (<= 0: no undercut).
@@ -137,11 +167,13 @@ class ToothGeometry:
         generalised)."""
         return self.module_n * (self.addendum_coeff - self.x) - self.pitch_radius * sympy.sin(self.alpha_t) ** 2
 
+    @_per_tooth
     def minimum_teeth_exact(self) -> Expr:
         """z_min = 2 (h_a* - x) cos(beta) / sin^2 a_t: fewest teeth free of undercut
         (17.1 for 20 deg full depth, 31.9 for 14.5 deg; 2 h_a*(1-x)/sin^2 a for h_a* = 1)."""
         return 2 * (self.addendum_coeff - self.x) * sympy.cos(self.beta) / sympy.sin(self.alpha_t) ** 2
 
+    @_per_tooth
     def form_radius(self) -> Expr:
         """Where the generated involute begins: the rack cutter's straight flank ends at
         h_F0 = (h_f* - rho_f* (1 - sin a_n)) m_n above the reference line; r_b if undercut."""
@@ -153,7 +185,14 @@ class ToothGeometry:
             return self.base_radius
         return sympy.sqrt(self.base_radius ** 2 + along ** 2)
 
+    @_per_tooth
+    def form_length(self) -> Expr:
+        """sqrt(r_F^2 - r_b^2): the form circle's point on the line of action, measured from
+        the base circle's tangent point (where a mating tip's contact must stop)."""
+        return sympy.sqrt(self.form_radius() ** 2 - self.base_radius ** 2)
 
+
+@functools.lru_cache(maxsize=1024, typed=True)
 def minimum_teeth(z_min_exact: Expr) -> int:
     """The smallest whole tooth count free of undercut, z >= z_min compared exactly: 18 at
     20 deg full depth (z_min = 17.10), 32 at 14.5 deg (31.9), 12 at 25 deg (11.2).
@@ -178,6 +217,7 @@ class NoZeroBacklash(ValueError):
         self.least = least
 
 
+@functools.lru_cache(maxsize=1024, typed=True)
 def working_pressure_angle(alpha_t: Expr, alpha_n: Expr, x_sum: Expr, z_sum: Expr) -> Expr:
     """inv a_wt = inv a_t + 2 tan a_n (x1 + x2)/(z1 + z2) (ISO 21771; internal: x2 - x1,
     z2 - z1). Exact a_t when the shift sum is zero, else a 40-digit Float."""
@@ -189,6 +229,7 @@ def working_pressure_angle(alpha_t: Expr, alpha_n: Expr, x_sum: Expr, z_sum: Exp
     return solve_inv(target)
 
 
+@functools.lru_cache(maxsize=1024, typed=True)
 def operating_angle_at(center: Expr, reference_center: Expr, alpha_t: Expr) -> Expr:
     """a' with a' cos a' = a cos a_t = r_b1 +/- r_b2: the pressure angle at any centre distance."""
     ratio = reference_center * sympy.cos(alpha_t) / center
@@ -236,6 +277,7 @@ def center_for_backlash(backlash: Expr, zero_backlash_center: Expr, alpha_w: Exp
         return sympy.Float(mpmath.nstr(mpmath.findroot(gap, start), _DPS), _DPS)
 
 
+@functools.lru_cache(maxsize=1024, typed=True)
 def path_of_contact(kind: str, tip1: Expr, base1: Expr, tip2: Expr | None, base2: Expr | None,
                     center: Expr, alpha_w: Expr, rack_addendum: Expr | None = None,
                     pitch1: Expr | None = None) -> tuple[Expr, Expr]:

@@ -9,6 +9,7 @@ Fergusson's paradox) in `reverted.py`, bevel and crossed pairs in `spatial.py`.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import sympy
@@ -31,6 +32,7 @@ from gearlang.model import Gear, GearKind, Mesh, MeshKind, Train
 Expr = sympy.Expr
 
 
+@functools.lru_cache(maxsize=1024, typed=True)
 def pitch_radii_from_ratio(center: Expr, g: Expr) -> tuple[Expr, Expr]:
     """Eq. 1.5: u_pi = E g/(g - 1), u_po = -E/(g - 1) with signed g = w_o/w_i
     (negative for external pairs). For an internal pair both come out on the same side:
@@ -193,13 +195,13 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
                                         t2.base_radius, center, alpha_op)
     pair.data["path_parts_nominal"] = (part1, part2)   # where the tips reach (the checks' figure)
     # contact stops where the mating involute starts (its form circle, the base circle at best)
-    room1 = r_w1 * sympy.sin(alpha_op) - sympy.sqrt(t1.form_radius() ** 2 - t1.base_radius ** 2)
+    room1 = r_w1 * sympy.sin(alpha_op) - t1.form_length()
     if num(part2) > num(room1) + 1e-15:
         pair.add("contact_ratio_nominal", "eps_a,nom", "transverse contact ratio if the tips met involutes "
                  "everywhere", (part1 + part2) / inv_.base_pitch(t1.module_t, t1.alpha_t), "")
         part2 = room1
     if not internal:
-        room2 = r_w2 * sympy.sin(alpha_op) - sympy.sqrt(t2.form_radius() ** 2 - t2.base_radius ** 2)
+        room2 = r_w2 * sympy.sin(alpha_op) - t2.form_length()
         if num(part1) > num(room2) + 1e-15:
             if pair.q("contact_ratio_nominal") is None:
                 pair.add("contact_ratio_nominal", "eps_a,nom", "transverse contact ratio if the tips met "
