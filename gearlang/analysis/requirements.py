@@ -120,12 +120,10 @@ def _ratio(measure: Measure, train: Train, analysis: Any, reduction: bool) -> Ex
 
 
 def _asked(analysis: Any, input: str, output: str, held: tuple[str, ...], state: str | None) -> Any:
-    """The ratio an `analyze` block already asked the closure for with the very same input,
-    output, held members and state (the same call of TrainAnalysis.ratio), else None."""
-    for ratio in getattr(analysis, "ratios", None) or ():
-        if (ratio.input, ratio.output, tuple(ratio.held), ratio.state) == (input, output, held, state):
-            return ratio
-    return None
+    """The ratio a block asked with the very same input, output, held and state, else None."""
+    question = (input, output, held, state)
+    return next((r for r in getattr(analysis, "ratios", None) or ()
+                 if (r.input, r.output, tuple(r.held), r.state) == question), None)
 
 
 def _pair(measure: Measure, train: Train, analysis: Any) -> Any:
