@@ -76,3 +76,22 @@ def test_a_required_ratio_no_block_asked_is_solved() -> None:
     (train,) = result.trains
     (ratio,) = [r for r in train.requirements if r.text.startswith("ratio")]
     assert ratio.measured == sympy.Rational(-30, 72) and ratio.satisfied is True
+
+
+@pytest.mark.parametrize("teeth, shift, internal", [
+    (30, 0, False), (12, 0, False), (8, 0, False),          # 8 teeth: undercut, r_F = r_b
+    (21, sympy.Rational(1, 2), False), (17, sympy.Rational(-3, 10), False), (72, 0, True)])
+def test_the_form_length_and_the_active_start_are_sympys_own(teeth: int, shift: sympy.Expr,
+                                                             internal: bool) -> None:
+    """ToothGeometry.form_length takes the along-the-line length itself where sympy's
+    sqrt(r_F^2 - r_b^2) finds it positive, and involute.root is the float of sympy's root:
+    the same expression and the same float as sympy gives (ISO 53 profile A, 20 deg)."""
+    from gearlang.analysis.geometry import involute as inv_
+
+    alpha = sympy.pi / 9
+    tooth = inv_.ToothGeometry(sympy.Integer(teeth), sympy.Rational(1, 500), sympy.Rational(1, 500),
+                               alpha, alpha, sympy.Integer(0), sympy.sympify(shift), sympy.Integer(1),
+                               sympy.Rational(5, 4), sympy.Rational(19, 50), internal)
+    assert tooth.form_length() == sympy.sqrt(tooth.form_radius() ** 2 - tooth.base_radius ** 2)
+    square = tooth.base_radius ** 2 + (tooth.pitch_radius * sympy.sin(alpha) / 3) ** 2
+    assert inv_.root(square) == float(sympy.N(sympy.sqrt(square), 40))

@@ -242,7 +242,7 @@ def _interference(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic
 def _active_start(base: Expr, rolling: Expr, part: Expr) -> float:
     """The radius where contact starts, sqrt(r_b^2 + (r_w sin a_w - g)^2), by its exact
     inputs: a twin set and every re-analysis of a session meet the same ones."""
-    return num(sympy.sqrt(base ** 2 + (rolling - part) ** 2))
+    return inv_.root(base ** 2 + (rolling - part) ** 2)
 
 
 def _internal(pair: PairGeometry, pinion: Gear, ring: Gear) -> Iterable[Diagnostic]:

@@ -58,6 +58,13 @@ def _num(value: Expr) -> float:
     return float(sympy.N(value, _DPS))
 
 
+def root(value: Expr) -> float:
+    """The float of sqrt(value) for a positive number, from its 40-digit evaluation (sympy's
+    sqrt of a sum of trig terms first asks its assumptions for the sum's sign: slow)."""
+    with mpmath.workdps(_DPS):
+        return float(mpmath.sqrt(mp(value)))
+
+
 @functools.lru_cache(maxsize=4096, typed=True)
 def mp(value: Expr) -> mpmath.mpf:
     with mpmath.workdps(_DPS):
@@ -177,18 +184,31 @@ class ToothGeometry:
     def form_radius(self) -> Expr:
         """Where the generated involute begins: the rack cutter's straight flank ends at
         h_F0 = (h_f* - rho_f* (1 - sin a_n)) m_n above the reference line; r_b if undercut."""
-        if self.internal:
+        along = self._form_along()
+        if along is None:
             return self.base_radius
+        return sympy.sqrt(self.base_radius ** 2 + along ** 2)
+
+    def _form_along(self) -> Expr | None:
+        """The form circle's point on the line of action from the base circle's tangent
+        point; None when the involute starts at the base circle (internal, undercut)."""
+        if self.internal:
+            return None
         h_flank = (self.dedendum_coeff - self.fillet_coeff * (1 - sympy.sin(self.alpha_n))) * self.module_n
         along = self.pitch_radius * sympy.sin(self.alpha_t) - (h_flank - self.x * self.module_n) / sympy.sin(self.alpha_t)
         if is_num(along) and num(along) <= 0:
-            return self.base_radius
-        return sympy.sqrt(self.base_radius ** 2 + along ** 2)
+            return None
+        return along
 
     @_per_tooth
     def form_length(self) -> Expr:
         """sqrt(r_F^2 - r_b^2): the form circle's point on the line of action, measured from
-        the base circle's tangent point (where a mating tip's contact must stop)."""
+        the base circle's tangent point (where a mating tip's contact must stop). With
+        r_F^2 = r_b^2 + l^2 and l a positive number that is l itself, as sympy's sqrt finds
+        after asking its assumptions whether l > 0 (a 40-digit evaluation; here known)."""
+        along = self._form_along()
+        if along is not None and is_num(along):
+            return along
         return sympy.sqrt(self.form_radius() ** 2 - self.base_radius ** 2)
 
 
