@@ -107,14 +107,23 @@ def _ratio(measure: Measure, train: Train, analysis: Any, reduction: bool) -> Ex
     held = measure.option("held", ()) or measure.option("hold", ())
     held = (held,) if isinstance(held, str) else tuple(str(h) for h in held)
     state = measure.option("state")
+    state = None if state is None else str(state)
+    ratio = _asked(analysis, a, b, held, state)
     try:
-        ratio = analysis.ratio(a, b, held=held, state=None if state is None else str(state))
+        ratio = ratio or analysis.ratio(a, b, held=held, state=state)
     except KinematicsError as exc:  # wrong mobility, unknown member, a locked state
         raise Unavailable(f"cannot measure `{measure.function}`: {exc}", "error") from exc
     value = ratio.i if reduction else ratio.g
     if value is None:
         raise Unavailable(f"`{b}` stands still: the reduction is infinite", "error")
     return value
+
+
+def _asked(analysis: Any, input: str, output: str, held: tuple[str, ...], state: str | None) -> Any:
+    """The ratio a block asked with the very same input, output, held and state, else None."""
+    question = (input, output, held, state)
+    return next((r for r in getattr(analysis, "ratios", None) or ()
+                 if (r.input, r.output, tuple(r.held), r.state) == question), None)
 
 
 def _pair(measure: Measure, train: Train, analysis: Any) -> Any:
