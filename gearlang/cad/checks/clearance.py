@@ -5,7 +5,10 @@ plane but no mesh (a Ravigneaux set's two suns, a double planet's outer planet b
 sun) would be built through each other, so their tip discs are compared here: two external
 gears clash when their axes are closer than the sum of their tip radii, a gear inside a ring
 when it reaches past the ring's tip circle. Planets ride coaxially with the central gears,
-so the test at rest holds at every pose for them. No OCP import here.
+so the test at rest holds at every pose for them. A worm lies on its crossed axis: its tip
+cylinder (radius r_a1, length L, at the height of its wheel's mid face) is compared with
+the discs of the other gears (`worm_clearances`), and a worm wheel's disc is its blank's
+rim r_e2. Two worms, or a worm and a ring, are not compared with each other. No OCP import here.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ def _instances(layout: Layout) -> list[tuple[str, str, float, float, float, floa
     """(instance, gear, x, y, z0, z1) of every plain circular gear (bevel, rack, noncircular
     and strain-wave gears are placed and checked by their own rules)."""
     out = []
-    skip = set(layout.noncircular) | set(getattr(layout, "waves", {}))
+    skip = set(layout.noncircular) | set(getattr(layout, "waves", {})) | set(layout.worms)
     for strain in getattr(layout, "waves", {}).values():
         skip.add(strain.spline)
     for p in layout.bodies.values():
@@ -40,12 +43,63 @@ def _instances(layout: Layout) -> list[tuple[str, str, float, float, float, floa
     return out
 
 
+def _outer(layout: Layout, gear: str) -> float:
+    """The radius a gear's disc reaches: its tip circle, a worm wheel's blank rim r_e2."""
+    for pair in layout.worms.values():
+        if pair.wheel == gear:
+            return pair.outer_radius
+    return layout.specs[gear].tip_radius
+
+
+def worm_depth(origin: tuple[float, float, float], n: tuple[float, float, float],
+               d: tuple[float, float, float], radius: float, length: float,
+               centre: tuple[float, float], z0: float, z1: float, disc: float) -> float:
+    """How far (mm) a worm's tip cylinder (axis through `origin` along the horizontal d,
+    radius r, length L) reaches into the upright disc of radius R about `centre` between
+    heights z0 and z1. At height z the cylinder's section is the rectangle L by 2 w(z),
+    w = sqrt(r^2 - (z - z_o)^2), widest at z* (z_o clamped to [z0, z1]); the disc and the
+    rectangle overlap by R - (the distance from the centre to that rectangle)."""
+    dz = min(max(origin[2], z0), z1) - origin[2]
+    if abs(dz) >= radius:
+        return -1.0
+    half = math.sqrt(radius ** 2 - dz ** 2)
+    u = (centre[0] - origin[0]) * d[0] + (centre[1] - origin[1]) * d[1]
+    v = (centre[0] - origin[0]) * n[0] + (centre[1] - origin[1]) * n[1]
+    return disc - math.hypot(max(abs(u) - length / 2, 0.0), max(abs(v) - half, 0.0))
+
+
+def worm_clearances(layout: Layout, meshing: set) -> dict[frozenset, tuple[str, str, float]]:
+    """(worm instance, gear instance, depth) for each worm and external gear of another
+    body, in no mesh with it, that its tip cylinder reaches into (`worm_depth`)."""
+    from gearlang.cad.layout.worm import worm_axis
+    found: dict[frozenset, tuple[str, str, float]] = {}
+    items = _instances(layout)
+    for p in layout.bodies.values():
+        for w in (g for g in p.gears if g in layout.worms):
+            wheel = layout.worms[w].wheel
+            mate = next(q.name for q in layout.bodies.values() if wheel in q.gears)
+            origin, n, d, _ = worm_axis(layout, p.name, mate)
+            spec = layout.specs[w]
+            for pb, b, xb, yb, zb0, zb1 in items:
+                if frozenset((w, b)) in meshing or layout.specs[b].internal:
+                    continue
+                if layout.train.gears[w].body == layout.train.gears[b].body:
+                    continue
+                depth = worm_depth(origin, n, d, spec.tip_radius, spec.face_width, (xb, yb),
+                                   zb0, zb1, _outer(layout, b))
+                key = frozenset((w, b))
+                if depth > TOLERANCE and (key not in found or depth > found[key][2]):
+                    found[key] = (p.name, pb, depth)
+    return found
+
+
 def clearance_diagnostics(layout: Layout) -> list[Diagnostic]:
     """`cad-body-interference` for each pair of gears of different bodies, in no mesh with
-    each other, whose faces overlap axially and whose tip discs overlap."""
+    each other, whose faces overlap axially and whose tip discs overlap (a worm: its tip
+    cylinder, `worm_clearances`)."""
     meshing = {frozenset((m.a, m.b)) for m in layout.train.meshes}
     items = _instances(layout)
-    found: dict[frozenset, tuple[str, str, float]] = {}
+    found: dict[frozenset, tuple[str, str, float]] = worm_clearances(layout, meshing)
     for i, (pa, a, xa, ya, za0, za1) in enumerate(items):
         for pb, b, xb, yb, zb0, zb1 in items[i + 1:]:
             if pa == pb or a == b or frozenset((a, b)) in meshing:
@@ -59,10 +113,10 @@ def clearance_diagnostics(layout: Layout) -> list[Diagnostic]:
             if sa.internal and sb.internal:
                 continue
             if sa.internal or sb.internal:
-                ring, pinion = (sa, sb) if sa.internal else (sb, sa)
-                depth = d + pinion.tip_radius - ring.tip_radius
+                ring, pinion = (a, b) if sa.internal else (b, a)
+                depth = d + _outer(layout, pinion) - layout.specs[ring].tip_radius
             else:
-                depth = sa.tip_radius + sb.tip_radius - d
+                depth = _outer(layout, a) + _outer(layout, b) - d
             if depth > TOLERANCE:
                 key = frozenset((a, b))
                 if key not in found or depth > found[key][2]:
@@ -71,10 +125,11 @@ def clearance_diagnostics(layout: Layout) -> list[Diagnostic]:
     gears = layout.train.gears
     for key, (pa, pb, depth) in found.items():
         a, b = sorted(key)
+        where = ("the worm's tip cylinder reaches into the other's tip circle" if key & set(layout.worms)
+                 else "share a face plane, and their tips overlap")
         out.append(error(
             "cad-body-interference",
-            f"`{a}` and `{b}` do not mesh but share a face plane, and their tips overlap by "
-            f"{depth:.4g} mm (`{pa}`, `{pb}`)", gears[a].span,
+            f"`{a}` and `{b}` do not mesh but {where} by {depth:.4g} mm (`{pa}`, `{pb}`)", gears[a].span,
             labels=(Label(gears[b].span, f"`{b}` declared here"),),
             help="the CAD layout puts gears in mesh on one face plane; change the tooth counts "
                  "so the tip circles clear, or give one gear its own body on a separate plane"))
