@@ -1,10 +1,11 @@
-"""CAD of worm drives (issue 15 item 5): the ZI worm thread and its helical wheel are valid
-solids of the sizes the hand formulas give, placed on crossed axes at a = m_x (q + z2) / 2
-and phased in mesh (no overlap, flanks apart by the backlash), and `gearlang cad` writes
-the worm example to STEP. Figures by hand (DIN 3975): d_a1 = (q + 2) m_x, d_f1 = (q - 2.5)
-m_x, axial thread thickness s_x = pi m_x / 2 at d1 and axial pitch p_x = pi m_x, throat
-d_a2 = (z2 + 2) m_x, throat radius r_t = a - d_a2 / 2. The sweep of poses across a pitch
-of the example is benchmarks/sweeps/test_worm_sweep.py (minutes a pose)."""
+"""CAD of worm drives (issue 15 item 5): the ZI worm thread and its throated helical wheel
+are valid solids of the sizes the hand formulas give, placed on crossed axes at a = m_x (q
++ z2) / 2 and phased in mesh (no overlap, flanks apart by the backlash). Figures by hand
+(DIN 3975): d_a1 = (q + 2) m_x, d_f1 = (q - 2.5) m_x, axial thread thickness s_x = pi m_x /
+2 at d1 and axial pitch p_x = pi m_x, throat d_a2 = (z2 + 2) m_x, throat radius r_t = a -
+d_a2 / 2, rim d_e2 = d_a2 + 6 m_x / (z1 + 2). The poses across a pitch, `gearlang cad
+--check` on the small pair and the example written to STEP are
+benchmarks/sweeps/test_worm_sweep.py (minutes)."""
 
 from __future__ import annotations
 
@@ -16,20 +17,17 @@ import pytest
 
 pytest.importorskip("OCP")
 
-from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge  # noqa: E402
-from OCP.BRepExtrema import BRepExtrema_DistShapeShape  # noqa: E402
 from OCP.BRepIntCurveSurface import BRepIntCurveSurface_Inter  # noqa: E402
 from OCP.gp import gp_Dir, gp_Lin, gp_Pnt  # noqa: E402
 
 from gearlang import cli  # noqa: E402
-from gearlang.cad.checks.meshes import PairReport  # noqa: E402
-from gearlang.cad.checks.worm import check_worm_pair, window  # noqa: E402
 from gearlang.cad.checks.refusals import layout_diagnostics  # noqa: E402
 from gearlang.cad.checks.verify import check_solid  # noqa: E402
 from gearlang.cad.layout.build import prepare  # noqa: E402
 from gearlang.cad.layout.mapping import cad_diagnostics  # noqa: E402
-from gearlang.cad.solids.assembly import build_parts  # noqa: E402
-from gearlang.cad.solids.worm import wheel_solid, worm_solid  # noqa: E402
+from gearlang.cad.checks.meshes import PairReport  # noqa: E402
+from gearlang.cad.checks.worm import check_worm_pair, window  # noqa: E402
+from gearlang.cad.solids.worm import helical_wheel, worm_solid  # noqa: E402
 from gearlang.frontend import compile_file, compile_text  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -108,42 +106,72 @@ def _inside(shape, point) -> bool:
     return BRepClass3d_SolidClassifier(shape, gp_Pnt(*point), 1e-9).State() == TopAbs_IN
 
 
-def test_wheel_tip_is_the_throat_diameter_and_clears_the_worm_root() -> None:
-    """The wheel's tip radius is d_a2 / 2 = (z2 + 2) m_x / 2, and the worm's axis, placed
-    at a = m_x (q + z2) / 2 from the wheel's, is r_t = a - d_a2 / 2 from the wheel."""
+def test_wheel_figures_are_the_hand_formulas() -> None:
+    """The wheel's spec has its helix at the lead angle and its tips on d_a2 / 2 = (z2 + 2)
+    m_x / 2, the throat's tube radius is r_t = a - d_a2 / 2 and the rim d_e2 / 2 = (d_a2 +
+    6 m_x / (z1 + 2)) / 2, the worm at a = m_x (q + z2) / 2 from the wheel."""
     layout = _reducer_layout()
     wheel = layout.specs["wheel"]
     assert wheel.pitch_radius == pytest.approx(Z2 * M_X / 2, rel=1e-12)
     assert math.tan(abs(wheel.helix)) == pytest.approx(Z1 / Q, rel=1e-12)   # helix = lead angle
-    solid = wheel_solid(wheel)
-    assert check_solid(solid).valid
-    tip = max(w for k in range(40) for w in _crossings(
-        solid, (0.0, 0.0, wheel.face_width / 2), (math.cos(k * 0.0157), math.sin(k * 0.0157), 0.0)))
-    assert tip == pytest.approx((Z2 + 2) * M_X / 2, rel=1e-6)
-    parts = {p.name: p.shape for p in build_parts(layout, 0.0)}
+    assert wheel.tip_radius == pytest.approx((Z2 + 2) * M_X / 2, rel=1e-12)
+    pair = layout.worms["w"]
     a = M_X * (Q + Z2) / 2
+    assert pair.center_distance == pytest.approx(a, rel=1e-12)
+    assert pair.throat_radius == pytest.approx(a - (Z2 + 2) * M_X / 2, rel=1e-12)
+    assert pair.outer_radius == pytest.approx(((Z2 + 2) * M_X + 6 * M_X / (Z1 + 2)) / 2, rel=1e-12)
     pw, pg = layout.bodies["w"], layout.bodies["wheel"]
     assert math.hypot(pw.x - pg.x, pw.y - pg.y) == pytest.approx(a, rel=1e-12)
-    # the worm's axis: through the worm's middle, normal to the line of centres and the wheel axis
-    centre = ((pw.x, pw.y, wheel.face_width / 2))
-    ux, uy = (pg.x - pw.x) / a, (pg.y - pw.y) / a
-    axis = BRepBuilderAPI_MakeEdge(gp_Pnt(centre[0] - 40 * uy, centre[1] + 40 * ux, centre[2]),
-                                   gp_Pnt(centre[0] + 40 * uy, centre[1] - 40 * ux, centre[2])).Edge()
-    gap = BRepExtrema_DistShapeShape(axis, parts["wheel"]).Value()
-    assert gap == pytest.approx(a - (Z2 + 2) * M_X / 2, rel=1e-6)
+
+
+def _small_layout():
+    compilation = compile_text(SMALL, "small.gear")
+    assert not compilation.diagnostics.has_errors
+    return prepare(compilation.model, compilation.model.train("small"))
+
+
+def _land_radius() -> float:
+    """Where the small wheel's tooth narrows to the 0.05 m_n tip land every gear keeps: the
+    arc 2 r (s / (2 r2) + inv(alpha_t) - inv(alpha_y)) = 0.05 m_n, s = pi m_x / 2 - j_t, m_n
+    = m_x cos(gamma), tan(alpha_t) = tan(20 deg) / cos(gamma), cos(alpha_y) = r_b2 / r."""
+    gamma = math.atan(1 / 8)
+    alpha = math.atan(math.tan(math.radians(20)) / math.cos(gamma))
+    rb, inv = 7 * math.cos(alpha), (lambda x: math.tan(x) - x)
+    land = lambda r: 2 * r * ((math.pi / 2 - 0.1) / 14 + inv(alpha) - inv(math.acos(rb / r))) - 0.05 * math.cos(gamma)  # noqa: E731
+    lo, hi = 7.0, 9.0
+    for _ in range(100):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if land(mid) > 0 else (lo, mid)
+    return lo
+
+
+def test_the_wheel_is_throated_by_the_worms_root() -> None:
+    """The small pair's wheel (a = 11, r_a2 = 8, r_t = 3, b2 = 5 mm): through tooth 0's
+    centre (angle z tan(gamma) / r2 at height z) its tip is at a - sqrt(r_t^2 - (z -
+    b2/2)^2) inside the throat, else at the rim r_e2 = 8 + 3 m_x / (z1 + 2) = 9 mm or, lower
+    (8.33 mm here), where the tooth's tip land narrows to 0.05 m_n."""
+    layout = _small_layout()
+    wheel = layout.specs["wheel"]
+    solid = helical_wheel(layout.worms["w"], wheel, 0.0, 1)
+    assert check_solid(solid).ok
+    top = min(9.0, _land_radius())
+    assert 8.3 < top < 8.4
+    for z in (0.2, 1.0, 2.5, 3.4, 4.9):
+        expected = min(top, 11 - math.sqrt(9 - (z - 2.5) ** 2))
+        a = z * math.tan(wheel.helix) / 7
+        hits = _crossings(solid, (0.0, 0.0, z), (math.cos(a), math.sin(a), 0.0))
+        assert max(hits) == pytest.approx(expected, rel=1e-7)
 
 
 def test_small_worm_pair_meshes_with_its_backlash() -> None:
-    """A small pair posed at a third of a worm turn (check_meshes' poses are benchmarks/
-    sweeps/test_worm_sweep.py's): no overlap, the least flank distance j_t cos(alpha_n)
-    cos(gamma) / 2 (the backlash all on the wheel, the thread centred) within 1 um."""
-    compilation = compile_text(SMALL, "small.gear")
-    assert not compilation.diagnostics.has_errors
-    model = compilation.model
-    layout = prepare(model, model.train("small"))
-    # the wheel's tip circle (8 mm) is inside the worm's tip cylinder (5 mm, a = 11 mm) for
-    # y < sqrt(8^2 - 6^2) = 5.29 mm: asin(5.29 / 8) = 0.722 rad = 1.61 pitches, so 2 + 1
-    assert window(layout.specs["w"], layout.specs["wheel"], 1.0 * (8 + 14) / 2) == 3
+    """A small pair posed at a third of a worm turn (the poses across a pitch, and `gearlang
+    cad --check` itself, are benchmarks/sweeps/test_worm_sweep.py's): no overlap, the least
+    flank distance j_t cos(alpha_n) cos(gamma) / 2 (the backlash all on the wheel, the
+    thread centred) within 1 um."""
+    layout = _small_layout()
+    # the rim circle (9 mm) is inside the worm's tip cylinder (5 mm, a = 11 mm) for
+    # y < sqrt(9^2 - 6^2) = 6.71 mm: asin(6.71 / 9) = 0.842 rad = 1.88 pitches, so 2 + 1
+    assert window(layout.specs["w"], layout.specs["wheel"], 11.0, 9.0) == 3
     gamma = math.atan(1 / 8)
     expected = 0.1 * math.cos(math.radians(20)) * math.cos(gamma) / 2
     angle = 2 * math.pi / 3
@@ -152,12 +180,6 @@ def test_small_worm_pair_meshes_with_its_backlash() -> None:
     assert report.figures.overlap_volume == 0.0
     assert report.figures.min_distance == pytest.approx(expected, abs=1e-3)
     assert report.ok
-
-
-def test_cad_writes_the_worm_example_to_step(tmp_path: Path) -> None:
-    out = tmp_path / "reducer.step"
-    assert cli.main(["cad", str(EXAMPLE), "--train", "reducer", "-o", str(out)]) == 0
-    assert out.stat().st_size > 1000
 
 
 def test_codegen_still_refuses_worm_drives(capsys) -> None:

@@ -1,7 +1,9 @@
 """The worm example's meshes through `--check` at three input angles across one axial
-pitch of the worm, for both trains (tests/test_worm_cad.py checks a small pair at two):
+pitch of the worm, for both trains (tests/test_worm_cad.py checks a small pair at one):
 no overlap and the flanks touching (the example's meshes have no backlash), and the
-solids valid. A minute or more a pose on a loaded machine.
+solids valid; the small pair through `gearlang cad --check` (three poses, its flanks
+j_t cos(alpha_n) cos(gamma) / 2 apart) and the example written to STEP. Minutes a pose on
+a loaded machine (the throat's boolean on every helicoidal flank).
 
     python -m pytest benchmarks/sweeps/test_worm_sweep.py -q
 """
@@ -51,3 +53,24 @@ def test_a_misphased_wheel_fails_the_check() -> None:
     angle = 2 * math.pi / 3
     report = PairReport("w", "wheel", angle, *check_worm_pair(layout, layout.pairs[0], "w", "wheel", angle, {}))
     assert report.figures.overlap_volume > 0 and not report.ok
+
+
+def test_the_small_pair_passes_cad_check_and_is_written(tmp_path: Path) -> None:
+    """`gearlang cad --check` on the small pair of tests/test_worm_cad.py: three poses
+    across a worm pitch, each with no overlap and the flanks 0.046625 mm apart (1 um)."""
+    import sys
+    sys.path.insert(0, str(EXAMPLE.parents[1] / "tests"))
+    from test_worm_cad import SMALL
+    from gearlang import cli
+    source = tmp_path / "small.gear"
+    source.write_text(SMALL, encoding="utf-8")
+    out = tmp_path / "small.step"
+    assert cli.main(["cad", str(source), "--check", "-o", str(out)]) == 0
+    assert out.stat().st_size > 1000
+
+
+def test_cad_writes_the_worm_example_to_step(tmp_path: Path) -> None:
+    from gearlang import cli
+    out = tmp_path / "reducer.step"
+    assert cli.main(["cad", str(EXAMPLE), "--train", "reducer", "-o", str(out)]) == 0
+    assert out.stat().st_size > 1000

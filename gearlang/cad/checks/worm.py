@@ -1,5 +1,5 @@
-"""`gearlang cad --check` of a worm pair: the whole worm against the wheel's teeth near
-it (`window`), posed at input angles across one axial pitch of the worm.
+"""`gearlang cad --check` of a worm pair: the whole worm against the throated wheel's
+teeth near it (`window`), posed at input angles across one axial pitch of the worm.
 
 Expected flank distance: the mesh's backlash j_t is taken off the wheel's teeth alone (a
 tooth thickness allowance on its reference circle, gearlang.cad.layout.build), and the
@@ -16,17 +16,16 @@ from gearlang.cad.checks.verify import MeshCheck, check_mesh
 from gearlang.cad.layout.placement import Layout, PairFigures
 from gearlang.cad.layout.worm import worm_axis
 from gearlang.cad.solids.occ import placed
-from gearlang.cad.solids.worm import wheel_solid, worm_placed, worm_solid
+from gearlang.cad.solids.worm import helical_wheel, worm_placed, worm_solid
 from gearlang.cad.spec import GearSpec
 
 
-
-def window(worm: GearSpec, wheel: GearSpec, center_distance: float) -> int:
+def window(worm: GearSpec, wheel: GearSpec, center_distance: float, outer_radius: float) -> int:
     """Wheel pitches either side of the worm that hold every tooth that can touch the
-    thread: the wheel's tip circle is inside the worm's tip cylinder within
-    y = sqrt(r_a2^2 - (a - r_a1)^2) of the common perpendicular, asin(y / r_a2) of turn."""
-    reach = math.sqrt(max(0.0, wheel.tip_radius ** 2 - (center_distance - worm.tip_radius) ** 2))
-    turn = math.asin(min(1.0, reach / wheel.tip_radius))
+    thread: the blank's rim circle r_e2 is inside the worm's tip cylinder within
+    y = sqrt(r_e2^2 - (a - r_a1)^2) of the common perpendicular, asin(y / r_e2) of turn."""
+    reach = math.sqrt(max(0.0, outer_radius ** 2 - (center_distance - worm.tip_radius) ** 2))
+    turn = math.asin(min(1.0, reach / outer_radius))
     return min(wheel.teeth // 2, math.ceil(turn * wheel.teeth / (2 * math.pi)) + 1)
 
 
@@ -57,7 +56,8 @@ def check_worm_pair(layout: Layout, pair: PairFigures, ia: str, ib: str, angle: 
     thread = worm_placed(cache[("worm", sw)], sw, origin, n, d, pw.phase[worm] + pose[iw][2])
     turn = pg.phase[wheel] + pose[ig][2]
     toward = math.atan2(-n[1], -n[0])
-    teeth = wheel_solid(sg, toward - turn, window(sw, sg, worm_pair.center_distance))
+    reach = window(sw, sg, worm_pair.center_distance, worm_pair.outer_radius)
+    teeth = helical_wheel(worm_pair, sg, toward - turn, reach)
     x, y, _ = pose[ig]
     teeth = placed(teeth, x, y, pg.z[wheel], turn)
     return check_mesh(thread, teeth), worm_expected_distance(layout, pair)

@@ -10,12 +10,14 @@ tan(alpha_t1) = tan(alpha_n) / cos(beta1): in the worm's frame, roll u >= 0 and 
   t = theta0 + h tan(beta1) / r1 - u,
 (the transverse involute turned with the lead p_z = 2 pi r1 / tan(beta1) = z1 pi m_x).
 The wheel is an involute helical gear of z2 teeth with helix gamma (the worm's hand) and
-the same normal module, so r2 = z2 m_x / 2 and the pair is a crossed helical pair at 90
-deg whose helix angles add to 90 deg: conjugate, with point contact, at a = r1 + r2 =
-m_x (q + z2) / 2. Its tips are on the throat cylinder r_a2 (gearlang.cad.solids.worm:
-why no throat is cut); r_t = a - r_a2 is the throat radius round the worm's axis. Addenda and
-dedenda are in m_x as the analysis has them (h_a = h_a* m_x): the GearSpecs carry them
-divided by cos(gamma).
+the same normal module, so r2 = z2 m_x / 2 and a = r1 + r2 = m_x (q + z2) / 2. Its spec's
+tips are on the throat circle r_a2 (the mid-plane tip); the blank is throated
+(gearlang.cad.solids.worm): its rim is the cylinder of the outside radius r_e2 = r_a2 +
+3 m_x / (z1 + 2) (d_e2 = d_a2 + 6 m_x / (z1 + 2), the usual wheel blank: + 2 m_x for one
+start, + 1.5 m_x for two) cut by the throat torus round the worm's axis, of tube radius
+r_t = a - r_a2 = r1 - h_a* m_x (the worm's root radius plus the clearance); its helical
+teeth are raised to r_e2 and cut by that torus. Addenda and dedenda are in m_x as
+the analysis has them (h_a = h_a* m_x): the GearSpecs carry them divided by cos(gamma).
 
 Frame: the worm's solid is built on its local +z (0..L); it is placed with its middle on
 the common perpendicular, local x along n (the unit vector from the worm's axis to the
@@ -42,8 +44,8 @@ class WormPair:
     wheel: str
     lead_angle: float          # gamma
     center_distance: float     # a = r1 + r2
-    throat_radius: float       # r_t = a - r_a2: the throat radius about the worm's axis
-    outer_radius: float        # the wheel's tip radius (r_a2: no throat is cut)
+    throat_radius: float       # r_t = a - r_a2: the throat torus' tube radius about the worm's axis
+    outer_radius: float        # r_e2 = r_a2 + 3 m_x / (z1 + 2): the blank's outside radius
 
 
 def worm_meshes(train: Train) -> list[tuple[str, str]]:
@@ -94,10 +96,10 @@ def worm_layout(train: Train, specs: dict[str, GearSpec]) -> dict[str, WormPair]
             given_g = given_g.with_(face_width=0.75 * 2 * (r1 + given_w.addendum * module_x))
         w = worm_spec(given_w, q)
         tip2 = r2 + given_g.addendum * module_x
-        outer = tip2   # no throat cut: gearlang.cad.solids.worm says why
-        g = wheel_spec(given_g.with_(module=module_x), w, gamma, outer)
+        g = wheel_spec(given_g.with_(module=module_x), w, gamma, tip2)
         specs[worm], specs[wheel] = w, g
-        out[worm] = WormPair(worm, wheel, gamma, r1 + r2, r1 + r2 - tip2, outer)
+        outside = tip2 + 3 * module_x / (given_w.teeth + 2)
+        out[worm] = WormPair(worm, wheel, gamma, r1 + r2, r1 + r2 - tip2, outside)
     return out
 
 

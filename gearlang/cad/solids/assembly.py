@@ -145,11 +145,10 @@ def gear_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, t
 
 def worm_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, turn: float,
                   cache: SolidCache) -> TopoDS_Shape:
-    """A worm on its crossed axis beside the wheel it meshes, or a throated worm wheel,
-    posed (gearlang.cad.solids.worm, gearlang.cad.layout.worm); a throated wheel there means its
-    helical wheel, tips on the throat cylinder."""
+    """A worm on its crossed axis beside the wheel it meshes, or a worm wheel (helical
+    teeth on a throated blank), posed (gearlang.cad.solids.worm, gearlang.cad.layout.worm)."""
     from gearlang.cad.layout.worm import worm_axis
-    from gearlang.cad.solids.worm import wheel_solid, worm_placed, worm_solid
+    from gearlang.cad.solids.worm import helical_wheel, worm_placed, worm_solid
     spec = layout.specs[gear]
     if gear in layout.worms:
         key = ("worm", spec)
@@ -161,7 +160,7 @@ def worm_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, t
         return worm_placed(cache.solids[key], spec, origin, n, d, p.phase[gear] + turn)
     key = ("worm wheel", spec)
     if key not in cache.solids:
-        cache.solids[key] = wheel_solid(spec)
+        cache.solids[key] = helical_wheel(next(w for w in layout.worms.values() if w.wheel == gear), spec)
     return placed(cache.solids[key], x, y, p.z[gear], p.phase[gear] + turn)
 
 
