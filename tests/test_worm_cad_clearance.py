@@ -4,12 +4,13 @@ radius r_a1 on its face plane. Depths worked by hand."""
 
 from __future__ import annotations
 
+import functools
 import math
 
 import pytest
 
 from gearlang.cad.checks.clearance import clearance_diagnostics, worm_depth
-from gearlang.cad.layout.build import prepare
+from gearlang.cad.layout.build import build_layout
 from gearlang.cad.layout.worm import worm_axis
 from gearlang.frontend import compile_text
 
@@ -46,11 +47,18 @@ def test_worm_depth_clear_above() -> None:
     assert worm_depth((0.0, 0.0, 10.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 5.0, 20.0, (0.0, 0.0), 15.5, 20.0, 5.0) < 0
 
 
+@functools.cache
+def _tower():
+    """The tower's train, compiled once (each test lays it out afresh and moves g)."""
+    compilation = compile_text(TOWER, "tower.gear")
+    assert not compilation.diagnostics.has_errors
+    return compilation.model.train("tower")
+
+
 def _layout_with_g_at(u: float, v: float, dz: float):
     """The tower laid out, g's axis moved to u along the worm's axis and v across it from
     the worm's middle, its mid face dz above the worm's axis."""
-    model = compile_text(TOWER, "tower.gear").model
-    layout = prepare(model, model.train("tower"))
+    layout = build_layout(_tower())
     origin, n, d, _ = worm_axis(layout, "w", "shaft2")
     g = layout.bodies["g"]
     g.x = origin[0] + u * d[0] + v * n[0]

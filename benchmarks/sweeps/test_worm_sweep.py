@@ -57,7 +57,7 @@ def test_a_misphased_wheel_fails_the_check() -> None:
 
 def test_the_small_pair_passes_cad_check_and_is_written(tmp_path: Path) -> None:
     """`gearlang cad --check` on the small pair of tests/test_worm_cad.py: three poses
-    across a worm pitch, each with no overlap and the flanks 0.046625 mm apart (1 um)."""
+    across a worm pitch, each with no overlap and the flanks 0.046622 mm apart (to 1 um)."""
     import sys
     sys.path.insert(0, str(EXAMPLE.parents[1] / "tests"))
     from test_worm_cad import SMALL

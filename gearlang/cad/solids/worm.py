@@ -13,8 +13,10 @@ worm's envelope (no simulated hob: subtracting the worm from a wheel at successi
 with OCCT booleans took 2, 7 and 25 s for the first three poses of the small test pair).
 The throat's cut is the costly boolean (the torus against every helicoidal flank: 23 s
 for the small pair's 14 teeth, 10 s for the check's sector of 6, on a loaded machine).
-Raised into the throat they clear the thread at the small pair of tests/test_worm_cad.py
-(z1 = 1, r_e2 = r_a2 + m_x); an earlier build with tips 1.5 m_x above r_a2 overlapped the
+Raised into the throat they clear the thread (no overlap at three poses a worm pitch
+apart) at the small pair of tests/test_worm_cad.py (tips 8.33 mm, 0.33 m_x above r_a2,
+where the tip land narrows to 0.05 m_n) and at examples/worm_reducer.gear's reducer (86.63
+mm, 0.66 m_x above r_a2); an earlier build with tips 1.5 m_x above r_a2 overlapped the
 reducer's thread by 9.3 mm^3 near the wheel's faces, which only enveloped teeth avoid.
 """
 
