@@ -18,8 +18,10 @@ from typing import Iterable
 import sympy
 
 from gearlang.analysis.geometry.quantities import PairGeometry
+from gearlang.analysis.geometry.worm import (efficiency_wheel_driving, efficiency_worm_driving, friction_angle,
+                                             lead_angle, worm_and_wheel)
 from gearlang.diagnostics import Diagnostic, error, warning
-from gearlang.model import MeshKind, Train
+from gearlang.model import Mesh, MeshKind, Train
 
 Expr = sympy.Expr
 
@@ -34,6 +36,32 @@ class MeshEfficiency:
     friction: Expr | None = None
     loss_factor: float | None = None
     """H_V, for a mesh whose eta comes from its friction."""
+    reverse: Expr | None = None
+    """eta when gear b drives, where it differs (a worm: tan(gamma - rho') / tan(gamma)
+    against tan(gamma) / tan(gamma + rho')); None: `eta` both ways."""
+
+    def both_ways(self) -> tuple[Expr, Expr]:
+        """(eta when gear a drives, eta when gear b drives)."""
+        return self.eta, self.eta if self.reverse is None else self.reverse
+
+
+def worm_efficiency(train: Train, mesh: Mesh, mu: Expr) -> MeshEfficiency | None:
+    """A worm mesh's two efficiencies from its friction: tan(gamma) / tan(gamma + rho') with
+    the worm driving, tan(gamma - rho') / tan(gamma) (0 when it self-locks) with the wheel
+    driving, rho' = atan(mu / cos(alpha_n)); oriented to the mesh's gear a. None without
+    the worm's starts and diameter factor."""
+    roles = worm_and_wheel(train, mesh)
+    if roles is None:
+        return None
+    worm, _ = roles
+    if worm.teeth is None or worm.diameter_factor is None:
+        return None
+    gamma = lead_angle(worm.teeth, worm.diameter_factor)
+    rho = friction_angle(mu, worm.pressure_angle)
+    driving, driven = efficiency_worm_driving(gamma, rho), efficiency_wheel_driving(gamma, rho)
+    if worm.name != mesh.a:
+        driving, driven = driven, driving
+    return MeshEfficiency(mesh.name, driving, "friction", mu, reverse=driven)
 
 
 def tooth_loss_factor(pair: PairGeometry) -> float | None:
@@ -80,6 +108,11 @@ def mesh_efficiencies(train: Train, pairs: Iterable[PairGeometry]
         if not mu.is_number:
             diagnostics.append(_not_a_number(mesh.name, "friction", mesh.span))
             continue
+        if mesh.kind is MeshKind.WORM:
+            worm = worm_efficiency(train, mesh, mu)
+            if worm is not None:
+                out[mesh.name] = worm
+                continue
         pair = by_name.get(mesh.name)
         factor = tooth_loss_factor(pair) if pair is not None else None
         if factor is None:

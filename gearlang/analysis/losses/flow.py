@@ -55,11 +55,11 @@ def _direction(power: Expr, scale: float) -> int:
 
 
 def _factors(network: Network, directions: tuple[int, ...],
-             etas: Mapping[str, Expr]) -> dict[str, tuple[Expr, Expr]]:
+             etas: Mapping[str, tuple[Expr, Expr]]) -> dict[str, tuple[Expr, Expr]]:
     out = {}
     for row, d in zip(network.meshes, directions):
-        eta = etas.get(row.name, ONE)
-        out[row.name] = (ONE, eta) if d > 0 else (eta, ONE) if d < 0 else (ONE, ONE)
+        forward, back = etas.get(row.name, (ONE, ONE))   # gear a driving, gear b driving
+        out[row.name] = (ONE, forward) if d > 0 else (back, ONE) if d < 0 else (ONE, ONE)
     return out
 
 
@@ -82,7 +82,7 @@ def _speeds(network: Network, source: str, sink: str, speed: Expr) -> dict[str, 
 
 
 def solve(network: Network, source: str, sink: str, speed: Expr, torque: Expr,
-          etas: Mapping[str, Expr]) -> Solved | str:
+          etas: Mapping[str, tuple[Expr, Expr]]) -> Solved | str:
     """The train driven at `source` (speed, torque), loaded at `sink`; or why it cannot be
     solved (not 1-dof, not geared, torques that cannot balance)."""
     variables = network.variables

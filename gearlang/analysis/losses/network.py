@@ -2,8 +2,9 @@
 with held members welded to the ground and engaged clutches' members to each other.
 
 Identical planets (`x n`) stay one body, so a mesh's tooth load is the total over its
-copies (as in analysis/power.py). Only circular parallel-axis meshes (external and
-internal) take part; the others are listed in `skipped`.
+copies (as in analysis/power.py). Circular parallel-axis meshes (external and internal) and
+worm meshes (the worm's starts as its tooth count, the hand's sign) take part; the others
+are listed in `skipped`.
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ from typing import Iterable
 import sympy
 
 from gearlang.analysis.constraints.planet_sets import JoinGroups
-from gearlang.model import JointKind, MeshKind, ShiftKind, Train
+from gearlang.analysis.geometry.worm import worm_ratio
+from gearlang.model import GearKind, JointKind, MeshKind, ShiftKind, Train
 
 Expr = sympy.Expr
 
@@ -63,16 +65,24 @@ class Network:
         self.skipped: list[str] = []
         for mesh in bound.meshes:
             ga, gb = bound.gears.get(mesh.a), bound.gears.get(mesh.b)
-            if ga is None or gb is None or mesh.kind not in (MeshKind.EXTERNAL, MeshKind.INTERNAL) \
+            if ga is None or gb is None or mesh.kind not in (MeshKind.EXTERNAL, MeshKind.INTERNAL, MeshKind.WORM) \
                     or mesh.transmission is not None or ga.teeth is None or gb.teeth is None:
                 self.skipped.append(mesh.name)
                 continue
+            sign = -1 if mesh.kind is MeshKind.INTERNAL else 1
+            if mesh.kind is MeshKind.WORM:
+                worm = ga if ga.kind is GearKind.WORM else gb
+                if worm.hand is None:
+                    self.skipped.append(mesh.name)
+                    continue
+                wheel = gb if worm is ga else ga
+                # z1 w_worm + s z2 w_wheel = 0 with w_wheel / w_worm = +-z1/z2 (the hand's sign)
+                sign = sympy.cancel(-(worm.teeth / wheel.teeth) / worm_ratio(worm.hand, worm.teeth, wheel.teeth))
             a, b = groups.find(ga.body), groups.find(gb.body)
             carrier = groups.find(mesh.carrier) if mesh.carrier else self._carrier(a, b)
             if carrier is None:
                 self.skipped.append(mesh.name)
                 continue
-            sign = -1 if mesh.kind is MeshKind.INTERNAL else 1
             self.meshes.append(MeshRow(mesh.name, mesh.a, mesh.b, a, b, carrier, ga.teeth, sign * gb.teeth))
         self.variables = sorted({body for row in self.meshes for body in (row.a, row.b, row.carrier)
                                  if body != self.ground})

@@ -87,7 +87,7 @@ def efficiency(train: Train, block: Analysis, index: int, etas: dict[str, MeshEf
                           speed, torque, sympy.cancel(speed * torque), speed, -torque, -torque,
                           sympy.cancel(speed * torque), ONE, sympy.Integer(0),
                           notes=("the input turns the output directly: no mesh loses power",))
-    solved = solve(network, source, sink, speed, torque, {k: v.eta for k, v in etas.items()})
+    solved = solve(network, source, sink, speed, torque, {k: v.both_ways() for k, v in etas.items()})
     if isinstance(solved, str):
         return solved
     power_in = sympy.cancel(speed * torque)
@@ -117,7 +117,8 @@ def _mesh_loss(network: Network, solved: Solved, i: int,
     lam, v, d = solved.lambdas[i], solved.rolling_speeds[i], solved.directions[i]
     f_a, f_b = solved.factors[row.name]
     known = etas.get(row.name)
-    eta = known.eta if known is not None else ONE
+    forward, back = known.both_ways() if known is not None else (ONE, ONE)
+    eta = back if d < 0 else forward
     rolling = sympy.cancel(d * lam * v)
     loss = sympy.cancel(rolling * (1 - eta)) if d else sympy.Integer(0)
     driver = row.gear_a if d > 0 else row.gear_b if d < 0 else None
