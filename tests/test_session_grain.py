@@ -11,8 +11,6 @@ again only what the edit changed, and every answer is a cold analysis' (compared
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 import sympy
 
@@ -21,8 +19,21 @@ import gearlang.session
 from gearlang import Session
 from gearlang.report import report
 
-ROOT = Path(__file__).resolve().parent.parent
-PLANETARY = ROOT / "examples" / "seed" / "planetary.gear"
+PAIR = """import std.tooth_systems.iso53
+
+train reducer {
+    tooth_system iso53
+    module       2mm
+    face_width   20mm
+    ground   frame
+    gear     pinion (teeth = 19)
+    gear     wheel  (teeth = 53)
+    revolute pinion, wheel -> frame
+    mesh     pinion -- wheel
+    analyze { input pinion  output wheel }
+    require ratio(pinion -> wheel) == -19/53
+}
+"""
 
 
 def _same_as_cold(result: gearlang.AnalysisResult, text: str) -> None:
@@ -34,7 +45,7 @@ def _same_as_cold(result: gearlang.AnalysisResult, text: str) -> None:
 
 def test_a_face_width_edit_walks_the_train_once_per_key_and_keeps_every_tooth(
         monkeypatch: pytest.MonkeyPatch) -> None:
-    text = PLANETARY.read_text(encoding="utf-8")
+    text = PAIR
     session = Session()
     session.analyze(text)
     walks: list[frozenset] = []
