@@ -95,3 +95,39 @@ def test_the_form_length_and_the_active_start_are_sympys_own(teeth: int, shift: 
     assert tooth.form_length() == sympy.sqrt(tooth.form_radius() ** 2 - tooth.base_radius ** 2)
     square = tooth.base_radius ** 2 + (tooth.pitch_radius * sympy.sin(alpha) / 3) ** 2
     assert inv_.root(square) == float(sympy.N(sympy.sqrt(square), 40))
+
+
+def test_the_torques_linear_solve_is_sympys_solution() -> None:
+    """statics.linear_values against sympy.solve on seeded random virtual-work systems
+    (rational coefficients, the known torque T_in on the right); a symbolic coefficient,
+    a torque the equations do not fix and an inconsistent system are left to sympy.solve."""
+    import random
+
+    from gearlang.analysis.kinematics.statics import linear_values
+
+    rng = random.Random(3)
+    t_in = sympy.Symbol("T_in")
+    fast = 0
+    for size in (1, 2, 3, 4):
+        unknowns = list(sympy.symbols(f"T_0:{size}"))
+        for _ in range(5):   # size + 1 equations (one redundant, as an extra planet's), consistent
+            torques = [sympy.Rational(rng.randint(-9, 9), rng.randint(1, 5)) * t_in for _ in unknowns]
+            equations = []
+            for _ in range(size + 1):
+                coefficients = [sympy.Rational(rng.randint(-9, 9), rng.randint(1, 5)) for _ in unknowns]
+                equations.append(sympy.Add(*[c * (u - x) for c, u, x in zip(coefficients, unknowns, torques)]))
+            equations = [e for e in map(sympy.expand, equations) if e != 0]
+            solved = sympy.solve(equations, unknowns, dict=True)
+            found = linear_values(equations, unknowns)
+            if len(solved[0]) == size and not any(v.free_symbols & set(unknowns) for v in solved[0].values()):
+                assert found == solved[0] == dict(zip(unknowns, torques))
+                fast += 1
+            else:
+                assert found is None
+    assert fast >= 15
+    a, b, n = sympy.symbols("T_a T_b N")
+    assert linear_values([n * a + b, a - b], [a, b]) is None          # symbolic coefficient
+    assert linear_values([a + b - t_in], [a, b]) is None               # T_a, T_b not fixed
+    assert linear_values([a - t_in, a - 2 * t_in], [a]) is None        # inconsistent
+    assert linear_values([2 * a + 3 * t_in, a - b], [a, b]) == {a: -sympy.Rational(3, 2) * t_in,
+                                                                b: -sympy.Rational(3, 2) * t_in}

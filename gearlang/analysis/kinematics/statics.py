@@ -10,6 +10,7 @@ set as one body does no work. The ground's reaction is whatever balances the res
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import Iterable, Mapping
 
 import sympy
@@ -58,13 +59,15 @@ def torques(closure: Closure, loads: Mapping[str, Expr], held: Iterable[str] = (
         if eq != 0:
             equations.append(eq)
     result: dict[str, Expr] = {}
+    values: dict = {}
     if unknown:
-        solved = sympy.solve(equations, list(unknown.values()), dict=True)
-        if not solved:
-            raise KinematicsError("the given torques cannot be in equilibrium (virtual work)")
-        values = solved[0]
-    else:
-        values = {}
+        found = linear_values(equations, list(unknown.values()))
+        if found is None:
+            solved = sympy.solve(equations, list(unknown.values()), dict=True)
+            if not solved:
+                raise KinematicsError("the given torques cannot be in equilibrium (virtual work)")
+            found = solved[0]
+        values = found
     # sympy.solve drops an equation free of the unknowns as true "in general" (a drive
     # torque on a gear of symbolic teeth that nothing balances): every one must vanish
     if any(sympy.cancel(eq.subs(values)) != 0 for eq in equations):
@@ -74,6 +77,45 @@ def torques(closure: Closure, loads: Mapping[str, Expr], held: Iterable[str] = (
         result[n] = sympy.factor(value) if len(value.free_symbols) <= 12 else value
     result[graph.ground] = sympy.cancel(-sympy.Add(*result.values()))
     return result
+
+
+def linear_values(equations: list[Expr], unknowns: list[sympy.Symbol]) -> dict[sympy.Symbol, Expr] | None:
+    """The one solution of virtual-work equations whose unknown torques have rational-number
+    coefficients (the known torques' terms may be symbols), by Gauss-Jordan elimination in
+    Fractions: what sympy.solve finds, without its generic preprocessing and simplification.
+    None (then sympy.solve) for a symbolic coefficient or a solution that is not unique."""
+    index = {u: i for i, u in enumerate(unknowns)}
+    rows: list[tuple[list[Fraction], Expr]] = []
+    for equation in equations:
+        row, rest = [Fraction(0)] * len(unknowns), []
+        for term in sympy.Add.make_args(equation):
+            coeff, factor = term.as_coeff_Mul()
+            if factor in index and coeff.is_Rational:
+                row[index[factor]] += Fraction(int(coeff.p), int(coeff.q))
+            elif term.free_symbols & index.keys():
+                return None
+            else:
+                rest.append(-term)
+        rows.append((row, sympy.Add(*rest)))
+    pivots: list[tuple[int, int]] = []
+    for column in range(len(unknowns)):
+        pick = next((r for r in range(len(pivots), len(rows)) if rows[r][0][column] != 0), None)
+        if pick is None:
+            return None   # this torque is not fixed by the others: sympy.solve says how
+        top = len(pivots)
+        rows[top], rows[pick] = rows[pick], rows[top]
+        pivot_row, pivot_rhs = rows[top]
+        for r in range(len(rows)):
+            factor = rows[r][0][column] / pivot_row[column] if r != top else 0
+            if factor:
+                rows[r] = ([a - factor * b for a, b in zip(rows[r][0], pivot_row)],
+                           rows[r][1] - sympy.Rational(factor.numerator, factor.denominator) * pivot_rhs)
+        pivots.append((top, column))
+    if any(rhs != 0 for _, rhs in rows[len(pivots):]):
+        return None   # inconsistent: sympy.solve gives no solution
+    return {unknowns[column]: sympy.expand(rows[r][1] / sympy.Rational(rows[r][0][column].numerator,
+                                                                       rows[r][0][column].denominator))
+            for r, column in pivots}
 
 
 def torque_relations(closure: Closure, analysis: Analysis | None,
