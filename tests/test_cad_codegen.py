@@ -1,12 +1,14 @@
 """`gearlang codegen` rebuilds what `gearlang cad` builds, body for body.
 
 For every example, every stdlib component (in an example that uses it, or else in its
-documented example), and a helical rack and a bevel pair (no example has either), the
-generated script runs under the venv's python and each body must match `build_parts`
-(the suite runs SAMPLE; benchmarks/sweeps/test_cad_sweeps.py runs every case): the same
-names in the same order, volume to VOLUME_REL, and bounding box and centre of mass to
-PLACE_MM (so that a misplaced or misphased body cannot pass on its volume), at input
-angle 0 and at a nonzero angle that moves planets round, slides racks and turns bevels.
+documented example), and small trains of every kind the CAD commands build but worms
+(herringbone, helical ring, helical rack, bevel pair, differential, strain wave,
+noncircular: written below), the generated script runs under the venv's python and each
+body must match `build_parts` (the suite runs SAMPLE, one small train of each kind;
+benchmarks/sweeps/test_cad_sweeps.py runs every case): the same names in the same order,
+volume to VOLUME_REL, and bounding box and centre of mass to PLACE_MM (so that a
+misplaced or misphased body cannot pass on its volume), at input angle 0 and at a nonzero
+angle that moves planets round, slides racks, turns bevels and bends the flexspline anew.
 """
 
 from __future__ import annotations
@@ -95,6 +97,88 @@ train small_helical {
 SPUR_RACK = HELICAL_RACK.replace("    helix 15deg\n", "").replace(", hand = right", "").replace(
     "helical_rack", "spur_rack")
 
+# the small helical pair as herringbones: each gear two lofts joined at the mid plane
+SMALL_HERRINGBONE = SMALL_HELICAL.replace("hand = right", "hand = right, herringbone").replace(
+    "hand = left", "hand = left, herringbone").replace("small_helical", "small_herringbone")
+
+# a helical pinion in a helical ring (internal helical gears have one hand)
+HELICAL_RING = """
+train helical_ring {
+    module 1mm
+    helix 15deg
+    face_width 5mm
+    ground frame
+    gear pinion (teeth = 14, hand = right)
+    ring annulus (teeth = 32, hand = right)
+    revolute pinion -> frame
+    revolute annulus -> frame
+    mesh pinion -- annulus
+    analyze { input pinion output annulus }
+}
+"""
+
+# a straight bevel pair at 90 deg
+SMALL_BEVEL = """
+train small_bevel {
+    module 1mm
+    face_width 4mm
+    ground frame
+    gear pinion (teeth = 14)
+    gear wheel (teeth = 21)
+    revolute pinion -> frame
+    revolute wheel -> frame
+    mesh pinion -- wheel (kind = bevel, shaft_angle = 90deg)
+    analyze { input pinion output wheel }
+}
+"""
+
+# an open bevel differential: side gears, two pinions on a differential case
+SMALL_DIFFERENTIAL = """import std.tooth_systems.iso53
+import std.differential.bevel_differential
+train small_differential {
+  tooth_system iso53
+  module 1mm
+  ground frame
+  set diff = bevel_differential(side = 14, pinion = 10, pinions = 2)
+  analyze { input diff.carrier held diff.right }
+}
+"""
+
+# a strain wave drive of 60 and 62 teeth (the example's reduced-height teeth)
+SMALL_HARMONIC = """tooth_system strain_wave { pressure_angle 25deg  addendum 0.8  dedendum 1.05  root_fillet 0.38 }
+train small_harmonic {
+    module 0.5mm
+    face_width 4mm
+    tooth_system strain_wave
+    ground frame
+    carrier wg
+    gear flex (teeth = 60)
+    ring spline (teeth = 62)
+    revolute wg, flex, spline -> frame
+    mesh flex -- spline (wave_generator = wg, backlash = 0.005mm)
+    analyze { input wg  output flex  held spline }
+}
+"""
+
+# the example's elliptic pair at module 4 mm (15 teeth each), driven by b (its inverse pose)
+SMALL_NONCIRCULAR = """
+train small_noncircular {
+    module 4mm
+    face_width 6mm
+    ground frame
+    gear a (noncircular)
+    gear b (noncircular)
+    revolute a -> frame
+    revolute b -> frame at 60mm
+    mesh a -- b  g(v) = 1 + 3/10*cos(v)
+    analyze { input b  output a }
+}
+"""
+
+KINDS = {"small_herringbone": SMALL_HERRINGBONE, "helical_ring": HELICAL_RING, "small_bevel": SMALL_BEVEL,
+         "small_differential": SMALL_DIFFERENTIAL, "small_harmonic": SMALL_HARMONIC,
+         "small_noncircular": SMALL_NONCIRCULAR}
+
 
 def _component_example(path: Path) -> str:
     """A train holding the stdlib component's `// example:` line (as tests/test_stdlib.py)."""
@@ -104,13 +188,13 @@ def _component_example(path: Path) -> str:
             f"  module 2mm\n  ground frame\n  {example.removeprefix('// example:').strip()}\n}}\n")
 
 
-SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear", "spur_rack", "small_helical")
+SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear", "spur_rack", "small_helical",
+          "helical_rack", *KINDS)
 """The cases the suite rebuilds: the seed planetary (spur sun and planets, an internal
-ring, a carrier with pins), the seed three-link pair, a spur rack and pinion and a small
-helical pair, all readable scripts. Every other case (compound bodies, shafts, the
-eight-speed automatic, the seed helical pair, and the trains that still get the pasted
-script: noncircular, strain wave, herringbone, helical rack, bevel) is
-rebuilt by benchmarks/sweeps/test_cad_sweeps.py."""
+ring, a carrier with pins), the seed three-link pair, a spur rack and pinion, a helical
+pair, a helical rack, and one small train of each other kind (KINDS). Every other case
+(compound bodies, shafts, the eight-speed automatic, the examples' bevel differential,
+harmonic drive and noncircular pairs) is rebuilt by benchmarks/sweeps/test_cad_sweeps.py."""
 
 
 def _cases(sample: bool = False) -> list:
@@ -140,6 +224,7 @@ def _cases(sample: bool = False) -> list:
               pytest.param("helical_rack", HELICAL_RACK, id="inline-helical-rack"),
               pytest.param("spur_rack", SPUR_RACK, id="inline-spur-rack"),
               pytest.param("bevel_compound", BEVEL_COMPOUND, id="inline-bevel-75deg-compound")]
+    cases += [pytest.param(name, source, id=f"inline-{name.replace('_', '-')}") for name, source in KINDS.items()]
     return cases
 
 
@@ -180,7 +265,7 @@ def measure(shape: object) -> dict[str, object]:
 
 # One process runs every generated script (build123d takes seconds to import), reading
 # requests from stdin as the scripts are written: build each at the angles given (rad;
-# a readable script takes degrees) and write the measures (or the traceback) next to it,
+# the script takes degrees) and write the measures (or the traceback) next to it,
 # while the tests build the reference solids here: two cores, two builds at once. A
 # request may first turn one gear of one body by some degrees in the script's BODIES
 # (the negative control: the solids themselves are not rebuilt).
@@ -196,7 +281,6 @@ for line in sys.stdin:
         script = namespaces[path]
         leaked = sorted(m for m in sys.modules if m.split(".")[0] == "gearlang")
         assert not leaked, f"the script imported {leaked}"
-        readable = "Millimetres and degrees" in (script.get("__doc__") or "")
         bodies = script["BODIES"]
         if request.get("turn"):
             body, gear, degrees = request["turn"]
@@ -204,9 +288,8 @@ for line in sys.stdin:
             bodies[body]["gears"][gear] = (right[0], right[1] + degrees)
         result = {}
         for a in sys.argv[1:]:
-            parts = script["build_parts"](math.degrees(float(a)) if readable else float(a))
-            result[a] = [[p.label, measure(p.wrapped)] if readable else [p.name, measure(p.shape)]
-                         for p in parts]
+            parts = script["build_parts"](math.degrees(float(a)))   # the script takes degrees
+            result[a] = [[p.label, measure(p.wrapped)] for p in parts]
         if request.get("turn"):
             bodies[body]["gears"][gear] = right
     except Exception:
@@ -355,20 +438,26 @@ def test_a_misphased_gear_is_caught(scripts: Scripts) -> None:
     assert volume <= VOLUME_REL and place <= PLACE_MM, (volume, place)
 
 
-def test_a_herringbone_train_gets_the_pasted_script() -> None:
-    """Helical and spur pairs and a spur rack get the readable script (a helical gear is
-    lofted along its helix); a herringbone pair (its two lofts would have to be fused: 80 s)
-    and a helical rack (sheared) keep the script carrying gearlang's CAD code."""
-    spur = SMALL_HELICAL.replace("helix 20deg", "").replace(", hand = right", "").replace(", hand = left", "")
-    herringbone = SMALL_HELICAL.replace("hand = right", "hand = right, herringbone").replace(
-        "hand = left", "hand = left, herringbone")
-    for source, readable in ((SMALL_HELICAL, True), (spur, True), (herringbone, False),
-                             (HELICAL_RACK, False), (SPUR_RACK, True)):
+def test_every_kind_gets_its_functions() -> None:
+    """Each kind's script holds the functions that kind needs and no other kind's (the
+    planetary's, spur gears alone, is test_script_is_standalone_readable_and_deterministic's):
+    the involute profile and spur gears wherever a gear has involute flanks, none of
+    gearlang's code and no import of it."""
+    needs = {"small_herringbone": {"helical_gear"}, "helical_ring": {"helical_gear"},
+             "helical_rack": {"rack_bar", "helical_gear"}, "small_bevel": {"heel_point", "bevel_gear", "about_apex"},
+             "small_differential": {"heel_point", "bevel_gear", "about_apex", "differential_case"},
+             "small_harmonic": {"wave_parameter", "deformed", "flexspline", "wave_generator"},
+             "small_noncircular": {"noncircular_gear", "output_angle", "noncircular_turn"}}
+    specific = set().union(*needs.values()) | {"carrier"}
+    for name, source in {**KINDS, "helical_rack": HELICAL_RACK}.items():
         model = _compile(source)
         text = write_script(prepare(model, model.trains[0]))
-        assert ("def involute(gear: dict, t: float)" in text) is readable
-        assert ("class GearSpec" in text) is not readable
-        assert ("rack=(" in text) is (readable and "rack bar" in source)   # a readable rack entry
+        tree = python_ast.parse(text)
+        functions = {node.name for node in tree.body if isinstance(node, python_ast.FunctionDef)}
+        assert functions & specific == needs[name], (name, functions & specific)
+        involute = name != "small_noncircular"   # every other kind draws involute flanks
+        assert {"involute", "spur_gear"} <= functions if involute else not {"involute", "spur_gear"} & functions
+        assert "import gearlang" not in text and "from gearlang" not in text, name
 
 
 CROSSED = """train crossed { module 1mm ground f
@@ -430,8 +519,8 @@ def test_script_is_standalone_readable_and_deterministic(planetary_script: Path,
                  if isinstance(node, python_ast.ImportFrom) and node.module}
     assert imported == {"math", "sys", "argparse", "build123d"}, imported
     functions = [node.name for node in tree.body if isinstance(node, python_ast.FunctionDef)]
-    assert functions == ["involute", "half_space", "tooth_space", "outline", "section", "spur_gear",
-                         "helical_gear", "rack_bar", "cylinder", "carrier", "gear_solid", "pose", "body_solid",
+    assert functions == ["involute", "half_space", "tooth_space", "outline_edges", "outline", "section",
+                         "spur_gear", "cylinder", "carrier", "make_gear", "gear_solid", "pose", "body_solid",
                          "build_parts", "main"]
     assert not [node for node in tree.body if isinstance(node, python_ast.ClassDef)]
     for needle in ("TRAIN = 'egt'", "ANGLE = 0.0", "'sun': dict(\n        teeth=30, module=2.0",

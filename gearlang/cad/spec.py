@@ -2,8 +2,7 @@
 
 The CAD room works in millimetres and radians (the unit of build123d and of STEP files);
 the mapping from the model (SI metres) happens once, in `gearlang.cad.layout.mapping`.
-This module imports nothing from gearlang so that `gearlang codegen` can copy it into a
-standalone script.
+This module imports nothing from gearlang.
 """
 
 from __future__ import annotations

@@ -18,7 +18,7 @@ the root fillet (the trochoid's envelope), the tip line the root; the tips are t
 curve offset by the addendum (the envelope of the line eta = h_a m). Input spaces are
 centred at s = k p, output teeth at s = k p (p = pi m): one rack, opposite sides, so a
 tooth of one sits in a space of the other at v = 0. Pure numpy/scipy (no OCP, and
-gearlang's own B-spline refit only): `gearlang codegen` pastes this module.
+gearlang's own B-spline refit only).
 """
 
 from __future__ import annotations

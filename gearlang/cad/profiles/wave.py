@@ -13,7 +13,7 @@ exactly inextensible (its points keep their arc length r_n theta), and every off
 - the pitch curve among them - keeps its perimeter 2 pi rho. To first order in w0/r this is
 the classical field w = w0 cos 2 theta, v = -(w0/2) sin 2 theta (v' = -w); the second-order
 terms make it close exactly. Angles are measured in the wave generator's frame (major axis
-on +x). No OCP here: the map is pasted into generated scripts.
+on +x). No OCP here (`gearlang codegen` writes the map as its formula).
 """
 
 from __future__ import annotations
