@@ -43,6 +43,11 @@ ANGLE = 0.37   # rad: not a multiple of any pitch, so every body has moved off i
 # example: the sections' areas (dense polygons) agree to 4e-9, OCCT's volumes to 6e-6
 # (its Gauss integration of the cubic pieces), bounding boxes, which a misplaced tooth
 # moves, to 1e-8 mm, the centre of mass of a compound body (hub and gears fused) to 4e-6 mm.
+# The other kinds' small trains (KINDS), worst volume and worst centre or box, at 0 and
+# ANGLE: herringbone 9e-8 and 1.3e-6 mm, helical ring 1.6e-7 and 3e-9 mm, helical rack
+# 6e-9 and 7e-9 mm, bevel pair 4e-9 and 1e-10 mm, differential 6e-9 and 1.5e-10 mm, strain
+# wave 1.5e-8 and 6e-10 mm, noncircular 5.2e-7 and 8e-8 mm (cubic splines through the
+# rack-cut points against gearlang's degree-7 refit of them).
 VOLUME_REL = 1e-5
 PLACE_MM = 1e-5
 
@@ -97,16 +102,28 @@ train small_helical {
 SPUR_RACK = HELICAL_RACK.replace("    helix 15deg\n", "").replace(", hand = right", "").replace(
     "helical_rack", "spur_rack")
 
-# the small helical pair as herringbones: each gear two lofts joined at the mid plane
-SMALL_HERRINGBONE = SMALL_HELICAL.replace("hand = right", "hand = right, herringbone").replace(
-    "hand = left", "hand = left, herringbone").replace("small_helical", "small_herringbone")
+# an 11- and 12-tooth herringbone pair: each gear two lofts sewn at the mid plane
+SMALL_HERRINGBONE = """
+train small_herringbone {
+    module 1mm
+    helix 20deg
+    face_width 4mm
+    ground frame
+    gear pinion (teeth = 11, hand = right, herringbone)
+    gear wheel (teeth = 12, hand = left, herringbone)
+    revolute pinion -> frame
+    revolute wheel -> frame
+    mesh pinion -- wheel
+    analyze { input pinion output wheel }
+}
+"""
 
 # a helical pinion in a helical ring (internal helical gears have one hand)
 HELICAL_RING = """
 train helical_ring {
     module 1mm
     helix 15deg
-    face_width 5mm
+    face_width 4mm
     ground frame
     gear pinion (teeth = 14, hand = right)
     ring annulus (teeth = 32, hand = right)
@@ -123,8 +140,8 @@ train small_bevel {
     module 1mm
     face_width 4mm
     ground frame
-    gear pinion (teeth = 14)
-    gear wheel (teeth = 21)
+    gear pinion (teeth = 12)
+    gear wheel (teeth = 18)
     revolute pinion -> frame
     revolute wheel -> frame
     mesh pinion -- wheel (kind = bevel, shaft_angle = 90deg)
@@ -144,7 +161,7 @@ train small_differential {
 }
 """
 
-# a strain wave drive of 60 and 62 teeth (the example's reduced-height teeth)
+# a strain wave drive of 40 and 42 teeth (the example's reduced-height teeth)
 SMALL_HARMONIC = """tooth_system strain_wave { pressure_angle 25deg  addendum 0.8  dedendum 1.05  root_fillet 0.38 }
 train small_harmonic {
     module 0.5mm
@@ -152,18 +169,18 @@ train small_harmonic {
     tooth_system strain_wave
     ground frame
     carrier wg
-    gear flex (teeth = 60)
-    ring spline (teeth = 62)
+    gear flex (teeth = 40)
+    ring spline (teeth = 42)
     revolute wg, flex, spline -> frame
     mesh flex -- spline (wave_generator = wg, backlash = 0.005mm)
     analyze { input wg  output flex  held spline }
 }
 """
 
-# the example's elliptic pair at module 4 mm (15 teeth each), driven by b (its inverse pose)
+# the example's elliptic pair at module 3 mm (20 teeth each), driven by b (its inverse pose)
 SMALL_NONCIRCULAR = """
 train small_noncircular {
-    module 4mm
+    module 3mm
     face_width 6mm
     ground frame
     gear a (noncircular)
