@@ -206,12 +206,14 @@ def _component_example(path: Path) -> str:
 
 
 SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear", "spur_rack", "small_helical",
-          "helical_rack", *KINDS)
+          "helical_rack", "small_bevel", "small_noncircular")
 """The cases the suite rebuilds: the seed planetary (spur sun and planets, an internal
 ring, a carrier with pins), the seed three-link pair, a spur rack and pinion, a helical
-pair, a helical rack, and one small train of each other kind (KINDS). Every other case
-(compound bodies, shafts, the eight-speed automatic, the examples' bevel differential,
-harmonic drive and noncircular pairs) is rebuilt by benchmarks/sweeps/test_cad_sweeps.py."""
+pair, a helical rack, a small bevel pair and a small noncircular pair. Every other case,
+the small herringbone, helical ring, differential and strain wave of KINDS among them
+(10-20 s each: lofts and sewing), compound bodies, shafts, the eight-speed automatic and
+the examples' own, is rebuilt by benchmarks/sweeps/test_cad_sweeps.py; every kind's script
+is still written and checked for its functions by test_every_kind_gets_its_functions."""
 
 
 def _cases(sample: bool = False) -> list:
