@@ -79,7 +79,7 @@ def _worm_refusals(train: Train, mesh, codegen: bool) -> list[Diagnostic]:
             mesh.span, label="no worm thread or worm wheel in the script",
             notes=("`gearlang cad` builds the pair (a ZI worm and its throated helical wheel)",),
             help="build the worm drive with `gearlang cad FILE -o drive.step`; codegen writes "
-                 "scripts of external, internal, rack and straight bevel meshes")]
+                 "scripts of every other train `gearlang cad` builds")]
     wheel = train.gears[mesh.b] if train.gears[mesh.a].kind is GearKind.WORM else train.gears[mesh.a]
     shift = _number(wheel.profile_shift, train)
     if shift:
