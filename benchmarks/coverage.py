@@ -3,6 +3,7 @@
     python benchmarks/coverage.py                        # measure, then the room table
     python benchmarks/coverage.py --report               # the table of the stored data
     python benchmarks/coverage.py --tests tests/test_states.py tests/test_units.py
+    python benchmarks/coverage.py --append --tests tests/test_hostile.py -- -k "not cad"
 
 The run is `coverage run -m pytest -p no:xdist` over every test file but the CAD ones
 (tests/test_cad*.py, tests/test_worm*cad*.py, which need build123d and take most of the
@@ -42,16 +43,19 @@ def non_cad_tests() -> list[str]:
     return [str(p.relative_to(ROOT)) for p in keep]
 
 
-def measure(tests: list[str], extra: list[str]) -> int:
-    """Erase the old data, run pytest under coverage (children too), combine the parts."""
+def measure(tests: list[str], extra: list[str], append: bool = False) -> int:
+    """Erase the old data (unless `append`), run pytest under coverage (children too), and
+    combine the parts (into the old data with `append`)."""
     env = {**os.environ, "COVERAGE_PROCESS_START": str(CONFIG), "COVERAGE_FILE": str(DATA)}
     env["PYTHONPATH"] = str(ROOT) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     cov = [sys.executable, "-m", "coverage"]
-    subprocess.run([*cov, "erase", f"--rcfile={CONFIG}"], cwd=ROOT, env=env, check=True)
+    if not append:
+        subprocess.run([*cov, "erase", f"--rcfile={CONFIG}"], cwd=ROOT, env=env, check=True)
     run = subprocess.run([*cov, "run", f"--rcfile={CONFIG}", "-p", "-m", "pytest", "-q",
                           "-p", "no:xdist", "-p", "no:cacheprovider", *extra, *tests],
                          cwd=ROOT, env=env)
-    subprocess.run([*cov, "combine", f"--rcfile={CONFIG}", "-q"], cwd=ROOT, env=env, check=True)
+    subprocess.run([*cov, "combine", f"--rcfile={CONFIG}", "-q", *(["--append"] if append else [])],
+                   cwd=ROOT, env=env, check=True)
     return run.returncode
 
 
@@ -93,13 +97,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--report", action="store_true", help="no run: report the stored data")
     parser.add_argument("--tests", nargs="+", help="test files (default: every non-CAD one)")
+    parser.add_argument("--append", action="store_true",
+                        help="add this run's data to the stored data instead of starting afresh")
     parser.add_argument("--out", type=Path, help="write the per-file report of analysis/ and "
                                                   "semantics/ (missing branches listed) here")
     parser.add_argument("pytest_args", nargs="*", help="after --: more pytest arguments")
     args = parser.parse_args(argv)
     status = 0
     if not args.report:
-        status = measure(args.tests or non_cad_tests(), args.pytest_args)
+        status = measure(args.tests or non_cad_tests(), args.pytest_args, args.append)
         print(f"pytest exit status {status}")
     env = {**os.environ, "COVERAGE_FILE": str(DATA)}
     with tempfile.TemporaryDirectory() as folder:
