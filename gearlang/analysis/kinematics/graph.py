@@ -246,8 +246,8 @@ def find_carrier(mg: MechanismGraph, a: str, b: str) -> str | None:
     if da < 0 or db < 0:
         return None
     deep, shallow_base = (ja, base_b) if da > db else (jb, base_a)
-    if deep not in mg.parent:
-        return None
+    # deep is not the ground (depth 0 is the ground's alone, and both axes in it returned
+    # above), so the first check put it in mg.parent
     carrier = mg.parent[deep][0]
     if shallow_base in mg.ancestors(carrier) or shallow_base == carrier:
         return carrier

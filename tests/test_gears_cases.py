@@ -1,0 +1,83 @@
+"""Gear data cases of gearlang/semantics/mechanism/gears.py: values out of range as an
+attribute and as a setting (each help line in the form that fits where it was written),
+a misspelt flag, a tooth count with a unit, a tooth system that is not a name, and which
+tooth size wins when a component and its train give different ones (the nearer scope).
+Each error is checked at the exact token; each module against 25.4 mm / P_d by hand."""
+
+from __future__ import annotations
+
+import pytest
+import sympy
+
+from gearlang.frontend import compile_text
+
+SPEC = """train t {{
+    module 2mm
+    ground frame
+    {setting}
+    gear a ({attrs})
+    gear b (teeth = 40)
+    revolute a, b -> frame
+    mesh a -- b
+}}
+"""
+
+
+@pytest.mark.parametrize("setting, attrs, code, token, help_line", [
+    ("", "teeth = 20, herringbon", "unknown-attribute", "herringbon", "did you mean `herringbone`?"),
+    ("", "teeth = 20, helix = 85deg", "value-out-of-range", "85deg", "write e.g. `helix = 20deg`"),
+    ("helix 85deg", "teeth = 20", "value-out-of-range", "85deg", "write e.g. `helix 20deg`"),
+    ("", "teeth = 20, face_width = -5mm", "value-out-of-range", "-5mm", "write e.g. `face_width = 20mm`"),
+    ("face_width 0mm", "teeth = 20", "value-out-of-range", "0mm", "write e.g. `face_width 20mm`"),
+    ("", "teeth = 20mm", "unit-mismatch", "20mm", "write `teeth = 24`"),
+    ("diametral_pitch -10/in", "teeth = 20", "value-out-of-range", "-10/in",
+     "write e.g. `diametral_pitch 10/in`"),
+    ("", "teeth = 20, diametral_pitch = 0", "value-out-of-range", "0",
+     "write e.g. `diametral_pitch = 10/in`"),
+    ("", "teeth = 20, module = 0mm", "value-out-of-range", "0mm", "write e.g. `module = 2mm`"),
+    ("", "teeth = 20, tooth_system = 3", "bad-value", "3",
+     "write `tooth_system iso53` after `import std.tooth_systems.iso53`"),
+])
+def test_bad_gear_data_is_one_located_error(setting: str, attrs: str, code: str, token: str,
+                                            help_line: str) -> None:
+    text = SPEC.format(setting=setting, attrs=attrs)
+    line = 4 if setting and token in setting else 5
+    column = text.splitlines()[line - 1].rindex(token) + 1
+    errors = [d for d in compile_text(text).diagnostics if d.severity.value == "error"]
+    assert [(d.code, d.span.line, d.span.column, d.span.text) for d in errors] == \
+        [(code, line, column, token)]
+    assert errors[0].help == help_line
+
+
+COMPONENT = """
+component pair(n) {{
+    port a
+    {inner}
+    ground frame
+    gear a (teeth = n)
+    gear b (teeth = 2*n)
+    revolute a, b -> frame
+    mesh a -- b
+}}
+train t {{
+    {outer}
+    ground frame
+    set p = pair(n = 20)
+}}
+"""
+
+
+@pytest.mark.parametrize("inner, outer, module, spec", [
+    # the component's own diametral pitch beats the train's module: m = 25.4 mm / 10
+    ("diametral_pitch 10/in", "module 2mm", sympy.Rational(254, 100000), "diametral_pitch"),
+    # and its own module beats the train's diametral pitch
+    ("module 3mm", "diametral_pitch 10/in", sympy.Rational(3, 1000), "module"),
+    # nothing of its own: the train's diametral pitch, 25.4 mm / 8 = 3.175 mm
+    ("", "diametral_pitch 8/in", sympy.Rational(3175, 1000000), "diametral_pitch"),
+])
+def test_the_nearer_tooth_size_wins(inner: str, outer: str, module: sympy.Rational, spec: str) -> None:
+    compilation = compile_text(COMPONENT.format(inner=inner, outer=outer))
+    assert not compilation.diagnostics.has_errors, [d.code for d in compilation.diagnostics]
+    gears = compilation.model.trains[0].gears
+    assert {name: (g.module, g.pitch_spec) for name, g in gears.items()} == \
+        {"p.a": (module, spec), "p.b": (module, spec)}
