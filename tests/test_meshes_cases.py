@@ -1,0 +1,81 @@
+"""Mesh, loss, transmission and analyze-block cases of gearlang/semantics/mechanism/
+meshes.py: negative backlash as an attribute and as a setting (each help in its own form),
+a bevel's default shaft angle (90 deg), a meshing gear named as its own wave generator,
+friction settings that are negative or not a number, a transmission g(v) with a unit, a
+member listed twice, a power at zero speed, a drive on an unknown member. Each error at
+its token; the shaft angle against pi/2."""
+
+from __future__ import annotations
+
+import pytest
+import sympy
+
+from gearlang.frontend import compile_text
+
+SPEC = """train t {
+    module 2mm
+    SETTING
+    ground frame
+    carrier wg
+    gear a (teeth = 20)
+    gear b (teeth = 40)
+    revolute a, b, wg -> frame
+    mesh a -- b MESH
+    analyze { input a  output b ANALYZE }
+}
+"""
+
+
+def text_of(setting: str = "", mesh: str = "", analyze: str = "") -> str:
+    return SPEC.replace("SETTING", setting).replace("MESH", mesh).replace("ANALYZE", analyze)
+
+
+def errors(text: str):
+    return [d for d in compile_text(text).diagnostics if d.severity.value == "error"]
+
+
+@pytest.mark.parametrize("where, code, token, help_line", [
+    (dict(mesh="(backlash = -0.1mm)"), "value-out-of-range", "-0.1mm", "write e.g. `backlash = 0.05mm`"),
+    (dict(setting="backlash -0.1mm"), "value-out-of-range", "-0.1mm", "write e.g. `backlash 0.05mm`"),
+    (dict(mesh="(wave_generator = a)"), "wrong-kind", "a)", "name the third member, the wave generator "
+                                                            "that carries the mesh"),
+    (dict(setting="friction -0.1"), "negative-friction", "-0.1", "write the mean coefficient mu, e.g. `friction 0.05`"),
+    (dict(setting="friction 2mm"), "unit-mismatch", "2mm", "write it like `friction 0.05`"),
+    (dict(mesh="g(v) = 2mm"), "unit-mismatch", "2mm", "write it like `g(v) = 1 + 0.3*cos(v)`"),
+    (dict(analyze="drive nosuch = 100rpm"), "unknown-name", "nosuch", None),
+])
+def test_a_bad_mesh_or_block_item_is_one_located_error(where: dict, code: str, token: str,
+                                                       help_line: str | None) -> None:
+    text = text_of(**where)
+    (d,) = errors(text)
+    line = next(i for i, l in enumerate(text.splitlines(), 1)
+                if any(v and v.split()[0] in l for v in where.values()) and token in l)
+    column = text.splitlines()[line - 1].rindex(token) + 1
+    assert (d.code, d.span.line, d.span.column) == (code, line, column)
+    if help_line is not None:
+        assert d.help == help_line
+
+
+def test_a_power_at_zero_speed_is_a_division_by_zero() -> None:
+    # T = P / w has no value at w = 0: the error spans the whole drive line
+    (d,) = errors(text_of(analyze="drive a = 0rpm, 5kW"))
+    assert (d.code, d.span.line, d.span.text) == ("division-by-zero", 10, "drive a = 0rpm, 5kW")
+
+
+def test_a_member_listed_twice_is_reported_at_the_repeat() -> None:
+    text = text_of(analyze="\n        inputs a, a")
+    found = [(d.code, d.span.line, d.span.column) for d in errors(text)]
+    assert ("duplicate-member", 11, 19) in found     # the second `a` of `inputs a, a`
+
+
+def test_a_bevel_mesh_defaults_to_square_axes() -> None:
+    compilation = compile_text(text_of(mesh="(kind = bevel)"))
+    assert not compilation.diagnostics.has_errors
+    assert compilation.model.trains[0].meshes[0].shaft_angle == sympy.pi / 2
+
+
+@pytest.mark.xfail(strict=True, reason="open finding: a second speed (or torque) in a `drive` "
+                   "is dropped with the whole drive and no diagnostic (meshes.py _drive)")
+def test_a_second_speed_in_a_drive_is_an_error() -> None:
+    found = errors(text_of(analyze="drive a = 100rpm, 200rpm"))
+    assert [(d.span.line, d.span.text) for d in found] == [(10, "200rpm")]
