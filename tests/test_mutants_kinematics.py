@@ -1,0 +1,38 @@
+"""Tests that kill surviving mutants of analysis/kinematics (docs/reliability.md, mutation
+testing), each against a value worked by hand from the textbook's equations."""
+
+from __future__ import annotations
+
+import sympy
+
+from gearlang.analysis.api import analyze
+from gearlang.analysis.result import speed_symbol
+
+R = sympy.Rational
+MM = R(1, 1000)
+
+
+def test_pitch_point_velocity_off_the_x_axis() -> None:
+    """tests/test_instant_centers.py's OFF_AXIS train: b (40 teeth, module 2) at (60, 0) mm
+    meshes c (30) at (60, 70) mm, so the pitch point is (60, 40) mm and the mesh normal of
+    Eq. 1.20-1.22 is (-1, 0) (the line of centres b -> c turned by 90 deg). By hand,
+    v = w x (P - centre): from b, w_b (-40, 0) mm, 40 mm w_b along the normal; from c,
+    w_c (30, 0) mm, -30 mm w_c; |P| = sqrt(60^2 + 40^2) = 20 sqrt(13) mm."""
+    result = analyze("""
+train t {
+    module 2mm
+    ground frame
+    gear a (teeth = 20); gear b (teeth = 40); gear c (teeth = 30)
+    revolute a -> frame
+    revolute b -> frame at 60mm
+    revolute c -> frame at (60mm, 70mm)
+    mesh a -- b
+    mesh b -- c
+    analyze { input a  output c }
+}
+""")
+    point = next(p for p in result.train().pitch_points if p.mesh == "b--c")
+    assert point.point == (60 * MM, 40 * MM)
+    assert sympy.expand(point.velocity - 40 * MM * speed_symbol("b")) == 0
+    assert sympy.expand(point.velocity_b + 30 * MM * speed_symbol("c")) == 0
+    assert sympy.simplify(point.radius - 20 * sympy.sqrt(13) * MM) == 0

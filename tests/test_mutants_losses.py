@@ -1,0 +1,38 @@
+"""Tests that kill surviving mutants of analysis/losses (docs/reliability.md, mutation
+testing), against the power balance worked by hand (seed §1.8: P = T w, the losses heat)."""
+
+from __future__ import annotations
+
+import sympy
+
+from gearlang.analysis.api import analyze
+
+R = sympy.Rational
+
+
+def test_the_json_powers_of_a_driven_pair_balance() -> None:
+    """a (20) drives b (40) through one mesh of efficiency 0.98, a at 3000 rpm with 10 N*m.
+    By hand: w_a = 3000 * 2 pi / 60 = 100 pi rad/s, P_in = T w = 1000 pi W, P_out = 0.98
+    P_in = 980 pi W, heat 20 pi W, w_b = -w_a/2 = -50 pi rad/s; the efficiency block's JSON
+    gives each of them (docs/json.md, `efficiency`)."""
+    result = analyze("""
+train t {
+    module 2mm
+    ground frame
+    gear a (teeth = 20); gear b (teeth = 40)
+    revolute a, b -> frame
+    mesh a -- b (efficiency = 0.98)
+    analyze { input a  output b  drive a = 3000rpm, 10N*m }
+}
+""")
+    assert not result.has_errors, [d.message for d in result.diagnostics]
+    (efficiency,) = result.trains[0].efficiency
+    data = efficiency.to_json()
+    pi = sympy.pi
+    expected = {"input_speed": 100 * pi, "input_torque": 10, "input_power": 1000 * pi,
+                "output_speed": -50 * pi, "output_power": 980 * pi, "heat": 20 * pi,
+                "efficiency": R(98, 100)}
+    for key, value in expected.items():
+        assert data[key]["float"] is not None, key
+        assert abs(data[key]["float"] - float(value)) <= 1e-12 * abs(float(value)), key
+        assert sympy.simplify(sympy.sympify(data[key]["exact"]) - value) == 0, key
