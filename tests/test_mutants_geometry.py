@@ -36,3 +36,20 @@ train helical_pair {
     expected = 10 * sympy.sin(sympy.pi / 9) / sympy.pi
     assert sympy.simplify(pair.exact("contact_ratio_axial") - expected) == 0
     assert pair.exact("face_width") == sympy.Rational(20, 1000)
+
+
+def test_the_flexspline_pair_says_the_rigid_limits_are_not_applied() -> None:
+    """examples/seed/harmonic.gear: the flexspline's mesh runs deformed on the wave generator
+    (seed §1.17.4), so the rigid internal-gear limits are skipped and the pair says why in
+    a note, as text the report can print (every note of every pair a non-empty string)."""
+    from pathlib import Path
+
+    from gearlang.frontend import compile_file
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "seed" / "harmonic.gear"
+    compilation = compile_file(path)
+    assert compilation.model is not None
+    pairs, _ = analyze_pairs(compilation.model.trains[0], None)
+    notes = [note for pair in pairs for note in pair.notes]
+    assert notes and all(isinstance(note, str) and note for note in notes)
+    assert any(note.startswith("flexspline mesh (wave generator)") for note in notes)
