@@ -67,8 +67,9 @@ TESTS: dict[str, list[str]] = {
     "analysis.geometry.reverted": ["tests/test_pairs.py", "tests/test_constraints.py"],
     "analysis.geometry.worm": ["tests/test_worm.py"],
     "analysis.kinematics": ["tests/test_kinematics.py", "tests/test_states.py"],
-    "analysis.kinematics.states": ["tests/test_kinematics.py", "tests/test_states.py",
-                                   "tests/test_noncircular.py::test_noncircular_chain_takes_each_g_at_its_own_driver_angle"],
+    "analysis.kinematics.states": [   # noncircular chains are the only callers of _rate
+        "tests/test_kinematics.py", "tests/test_states.py",
+        "tests/test_noncircular.py::test_noncircular_chain_takes_each_g_at_its_own_driver_angle"],
     "analysis.kinematics.angles": ["tests/test_noncircular.py"],
     "analysis.kinematics.closure": ["tests/test_kinematics.py", "tests/test_coefficients.py"],
     "analysis.kinematics.coefficients": ["tests/test_coefficients.py", "tests/test_kinematics.py"],
