@@ -111,7 +111,7 @@ EQUIVALENT: dict[str, str] = {
 }
 
 PYTEST_ARGS = ["-x", "-q", "-p", "no:xdist", "-p", "no:cacheprovider", "-W", "ignore",
-               "--no-header", "-rf"]
+               "--no-header", "-rfE"]
 PRELOAD = ["numpy", "sympy", "mpmath", "lark", "networkx", "hypothesis", "pytest", "_pytest"]
 DETECTED = {"killed", "timeout"}
 
