@@ -82,7 +82,7 @@ TESTS: dict[str, list[str]] = {
     "analysis.losses": ["tests/test_mutants_losses.py", "tests/test_efficiency.py"],
     "analysis.noncircular": ["tests/test_noncircular.py"],
     "analysis.power": ["tests/test_power.py"],
-    "analysis.requirements": ["tests/test_requirements.py"],
+    "analysis.requirements": ["tests/test_mutants_requirements.py", "tests/test_requirements.py"],
     "analysis.result": ["tests/test_api.py", "tests/test_kinematics.py",
                         "tests/test_notebook.py::test_concise_reprs"],
     "semantics": ["tests/test_frontend.py", "tests/test_language_items.py"],
