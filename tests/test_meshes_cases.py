@@ -74,8 +74,9 @@ def test_a_bevel_mesh_defaults_to_square_axes() -> None:
     assert compilation.model.trains[0].meshes[0].shaft_angle == sympy.pi / 2
 
 
-@pytest.mark.xfail(strict=True, reason="open finding: a second speed (or torque) in a `drive` "
-                   "is dropped with the whole drive and no diagnostic (meshes.py _drive)")
-def test_a_second_speed_in_a_drive_is_an_error() -> None:
-    found = errors(text_of(analyze="drive a = 100rpm, 200rpm"))
-    assert [(d.span.line, d.span.text) for d in found] == [(10, "200rpm")]
+@pytest.mark.parametrize("values,second", [("100rpm, 200rpm", "200rpm"), ("5N*m, 7N*m", "7N*m"),
+                                           ("1kW, 2kW", "2kW")])
+def test_a_second_speed_in_a_drive_is_an_error(values: str, second: str) -> None:
+    """It was dropped with the whole drive and no diagnostic: the report then had no torques."""
+    found = errors(text_of(analyze=f"drive a = {values}"))
+    assert [(d.code, d.span.line, d.span.text) for d in found] == [("drive-value-twice", 10, second)]

@@ -266,6 +266,12 @@ def _drive(el: Reporting, ctx: Context, item: ast.AnalyzeDrive, evaluate: Evalua
             torque = value.expr
         elif value.kind == "power" and power is None:
             power = value.expr
+        elif value.kind in ("speed", "torque", "power"):   # a second one: which would it be?
+            el.diagnostics.add(error(
+                "drive-value-twice", f"this drive gives a {value.kind} twice", value.span,
+                label=f"a second {value.kind}",
+                help="give one speed and a torque or a power: `drive sun = 3000rpm, 40N*m`"))
+            return None
         else:
             expect_kind(value, ("speed", "torque", "power"), "a drive", el.diagnostics, "drive sun = 3000rpm, 40N*m")
             return None
