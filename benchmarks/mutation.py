@@ -105,6 +105,9 @@ EQUIVALENT: dict[str, str] = {
         "analyze_pairs itself, whose zero-backlash distances do not read the analysis",
     "gearlang.analysis.constraints.phasing.x_phase_rows__mutmut_69":
         "_body_index(train, None, ...): _body_index never reads its `cluster` argument",
+    "gearlang.analysis.constraints.phasing.x_integer_left_kernel__mutmut_5":
+        "p = 1 for 0 when there are no rows: with m = 0 no row is read and the basis "
+        "range(pivot, m) is empty whatever p is",
     "gearlang.analysis.constraints.planet_sets.x_find_clusters__mutmut_28":
         "`or` -> `and` in the guard on a mesh's gears: both ends of every mesh are gears "
         "of the train (the front end resolves them), so the guard is never true either way",

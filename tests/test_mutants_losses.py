@@ -36,3 +36,6 @@ train t {
         assert data[key]["float"] is not None, key
         assert abs(data[key]["float"] - float(value)) <= 1e-12 * abs(float(value)), key
         assert sympy.simplify(sympy.sympify(data[key]["exact"]) - value) == 0, key
+    # docs/json.md: a mesh's efficiency `source` is "given", "friction" or "ideal"
+    (mesh,) = data["meshes"]
+    assert (mesh["mesh"], mesh["source"], mesh["driver"]) == ("a--b", "given", "a")
