@@ -36,3 +36,22 @@ train t {
     assert sympy.expand(point.velocity - 40 * MM * speed_symbol("b")) == 0
     assert sympy.expand(point.velocity_b + 30 * MM * speed_symbol("c")) == 0
     assert sympy.simplify(point.radius - 20 * sympy.sqrt(13) * MM) == 0
+
+
+def test_each_states_torques_sum_to_zero_and_say_so() -> None:
+    """A state of a box whose housing takes no reaction (a brake is one of the members): the
+    input, output and brake torques sum to zero (Eq. 1.25), so the state's relation is that
+    sum. Kills statics.state_torques #30 (the relation dropped)."""
+    import sympy as sp
+
+    from gearlang.analysis.api import analyze
+    from gearlang.analysis.kinematics.statics import torque_symbol
+
+    root = __import__("pathlib").Path(__file__).resolve().parent.parent
+    result = analyze((root / "examples" / "simpson_3speed.gear").read_text(), "simpson_3speed.gear")
+    stated = [tr for tr in result.trains[0].torque_relations if tr.state is not None]
+    assert len(stated) >= 3                      # first, second, third (and reverse)
+    for tr in stated:
+        values = {m: t for m, t in tr.torques.items()}
+        assert sp.cancel(sp.Add(*values.values())) == 0, tr.state   # Eq. 1.25, from the torques themselves
+        assert tr.sum_zero and tr.relation == sp.Add(*[torque_symbol(m) for m in values]), tr.state
