@@ -71,6 +71,8 @@ def table(report: dict) -> str:
     sums: dict[str, list[int]] = defaultdict(lambda: [0, 0, 0, 0])
     for path, entry in report["files"].items():
         rel = os.path.relpath(path, ROOT) if os.path.isabs(path) else path
+        if not rel.startswith("gearlang/"):   # a child that imported another installed copy
+            continue
         s = entry["summary"]
         numbers = (s["covered_lines"], s["num_statements"], s["covered_branches"], s["num_branches"])
         rooms = {"gearlang", room_of(rel, 1)}
