@@ -41,6 +41,8 @@ SPEC = """train t {{
 def test_bad_gear_data_is_one_located_error(setting: str, attrs: str, code: str, token: str,
                                             help_line: str) -> None:
     text = SPEC.format(setting=setting, attrs=attrs)
+    if setting.startswith("diametral_pitch"):   # beside `module 2mm` it would be conflicting-tooth-size
+        text = text.replace("module 2mm", "// inch gears")
     line = 4 if setting and token in setting else 5
     column = text.splitlines()[line - 1].rindex(token) + 1
     errors = [d for d in compile_text(text).diagnostics if d.severity.value == "error"]
@@ -81,3 +83,17 @@ def test_the_nearer_tooth_size_wins(inner: str, outer: str, module: sympy.Ration
     gears = compilation.model.trains[0].gears
     assert {name: (g.module, g.pitch_spec) for name, g in gears.items()} == \
         {"p.a": (module, spec), "p.b": (module, spec)}
+
+
+def test_module_and_diametral_pitch_set_in_one_scope_conflict() -> None:
+    """As in a gear's own attributes: which would the gears take? (The diametral pitch won,
+    silently.) Alone, a diametral pitch of 10/in is a module of 2.54 mm."""
+    from gearlang.frontend import compile_text
+    body = ("    ground frame\n    gear a (teeth = 20)\n    gear b (teeth = 30)\n"
+            "    revolute a, b -> frame\n    mesh a -- b\n")
+    found = [d for d in compile_text("train t {\n    module 2mm\n    diametral_pitch 10/in\n" + body + "}\n").diagnostics
+             if d.severity.value == "error"]
+    assert [(d.code, d.span.line, d.span.column) for d in found] == [("conflicting-tooth-size", 3, 5)]
+    alone = compile_text("train t {\n    diametral_pitch 10/in\n" + body + "}\n")
+    assert not alone.diagnostics.has_errors
+    assert alone.model.trains[0].gears["a"].module == sympy.Rational(127, 50000)   # 1/(10/in) = 2.54 mm

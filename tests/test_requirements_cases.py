@@ -220,3 +220,14 @@ def test_a_list_option_stays_a_tuple() -> None:
     (req,) = compilation.model.trains[0].requirements
     assert req.left.options == (("block", sympy.Tuple(1, 2)),)
     assert req.right == sympy.pi / 30          # 1 rpm = 2 pi / 60 rad/s
+
+
+@pytest.mark.parametrize("measure,column", [("teeth(b, 2)", 22), ("center_distance(a -- b, 60)", 37),
+                                            ("ratio(a -> b, 3)", 27)])
+def test_a_value_given_to_a_measure_by_position_is_an_error(measure: str, column: int) -> None:
+    """No measure takes a value by position; it was accepted and ignored (`teeth(b, 2)`)."""
+    from gearlang.frontend import compile_text
+    text = ("train t {\n    module 2mm\n    ground frame\n    gear a (teeth = 20)\n    gear b (teeth = 30)\n"
+            "    revolute a, b -> frame\n    mesh a -- b\n    require " + measure + " == 30\n}\n")
+    found = [d for d in compile_text(text).diagnostics if d.severity.value == "error"]
+    assert [(d.code, d.span.line, d.span.column) for d in found] == [("wrong-arguments", 8, column)]

@@ -102,6 +102,13 @@ class TrainElaborator:
                         labels=(Label(ctx.settings.own[s.key.text].span, "first set here"),),
                         help="keep one; give single gears their own value in their attributes"))
                     continue
+                other = {"module": "diametral_pitch", "diametral_pitch": "module"}.get(s.key.text)
+                if other in ctx.settings.own:   # which would the gears take? (as in a gear's attributes)
+                    self.diagnostics.add(error(
+                        "conflicting-tooth-size", "both `module` and `diametral_pitch` are given",
+                        s.key.span, labels=(Label(ctx.settings.own[other].span, f"{other} given here"),),
+                        help="give one of them: the module in mm, or the diametral pitch in 1/in"))
+                    continue
                 ctx.settings.own[s.key.text] = Setting(
                     s.value, s.value.span, evaluate, ctx.file_scope.lookup_tooth_system,
                     lambda c=ctx: list(c.file_scope.tooth_systems))

@@ -97,7 +97,7 @@ class RequirementBuilder:
     def _measure(self, node: ast.Call) -> m.Measure | None:
         args: list[str] = []
         options: list[tuple[str, object]] = []
-        for index, arg in enumerate(node.args):
+        for arg in node.args:
             if isinstance(arg, (ast.ArgPath, ast.ArgMesh)):
                 want = ("body", "gear", "ground") if isinstance(arg, ast.ArgPath) else ("gear", "body")
                 a, b = self.ctx.resolve(arg.a, want), self.ctx.resolve(arg.b, want)
@@ -119,11 +119,14 @@ class RequirementBuilder:
                     if member is None:
                         return None
                     args.append(member.qualified)
-                else:
-                    value = self.evaluate(expr)
-                    if not value.ok:
+                else:   # no measure takes a value by position: it would be ignored
+                    if not self.evaluate(expr).ok:   # its own error first (1/0, an unknown name)
                         return None
-                    options.append((f"arg{index}", _as_sympy(value)))
+                    self.diagnostics.add(error(
+                        "wrong-arguments", f"`{node.func.text}` takes the train's members, not a value",
+                        arg.span, label="not a member of the train",
+                        help=f"write e.g. `require {_EXAMPLE.get(node.func.text, 'teeth(sun) == 24')}`"))
+                    return None
         return m.Measure(node.func.text, tuple(args), tuple(options), node.span)
 
     def _option(self, name: str, expr: ast.Expr) -> object | None:
@@ -152,6 +155,11 @@ class RequirementBuilder:
             return tuple(bodies)
         value = self.evaluate(expr)
         return _as_sympy(value) if value.ok else None
+
+
+_EXAMPLE = {"ratio": "ratio(sun -> arm, held = [ring]) == 1/4", "contact_ratio": "contact_ratio(a -- b) >= 1.2",
+            "center_distance": "center_distance(a -- b) == 60mm", "speed": "speed(arm, block = 1) <= 300rpm",
+            "torque": "torque(arm, block = 1) <= 50N*m", "power": "power(arm, block = 1) <= 2kW"}
 
 
 def _as_sympy(value: Value) -> sympy.Basic:
