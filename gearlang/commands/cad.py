@@ -70,7 +70,7 @@ def _load(args: argparse.Namespace, progress: Callable[[str], None] = lambda mes
         sys.stderr.write(f"gearlang: error: no state `{state}` in train `{train.name}` (states: {names})\n")
         return None, None, EXIT_USAGE
     from gearlang.cad.layout.mapping import cad_diagnostics
-    diagnostics += cad_diagnostics(train, codegen=getattr(args, "command", None) == "codegen")
+    diagnostics += cad_diagnostics(train)   # codegen writes every train cad builds
     _render(diagnostics, args)
     if any(d.severity.value == "error" for d in diagnostics):
         return None, None, EXIT_ERRORS

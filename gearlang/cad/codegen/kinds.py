@@ -1,6 +1,7 @@
 """The build123d functions of the readable script for bevel gears, differential cases and
 strain wave drives, as text (`gearlang.cad.codegen.script` puts them in when a train has
-that kind; the noncircular ones are `gearlang.cad.codegen.noncircular`'s).
+that kind; the noncircular ones are `gearlang.cad.codegen.noncircular`'s, the worm
+drives' `gearlang.cad.codegen.worm`'s).
 
 Bevel gears: Tredgold's approximation (seed §1.13), the virtual spur gear's tooth space
 carried onto the heel plane, a ruled loft to its copy scaled about the apex (every flank
@@ -13,6 +14,7 @@ sine series gearlang solved.
 from __future__ import annotations
 
 from gearlang.cad.codegen.noncircular import NONCIRCULAR_FUNCTIONS
+from gearlang.cad.codegen.worm import WORM_FUNCTIONS
 
 BEVEL = '''
 
@@ -115,6 +117,7 @@ def wave_generator(gear: dict) -> Solid:
     return Solid.extrude(face, (0, 0, gear["face_width"]))
 '''
 
-KIND_FUNCTIONS = {"bevel": BEVEL, "case": CASE, "wave": WAVE, "noncircular": NONCIRCULAR_FUNCTIONS}
+KIND_FUNCTIONS = {"bevel": BEVEL, "case": CASE, "wave": WAVE, "noncircular": NONCIRCULAR_FUNCTIONS,
+                  "worm": WORM_FUNCTIONS}
 
 __all__ = ["KIND_FUNCTIONS"]

@@ -1,12 +1,12 @@
 """The readable script of a train: parameters, then plain build123d functions.
 
-Written for every train `gearlang cad` builds but worm drives (which codegen refuses:
-gearlang.cad.layout.mapping). The parameter block holds every gear's tooth data and the
-exact profile numbers gearlang derives (base radius, the involute's polar angle and roll
-angles, the root fillet's points; a bevel gear's cone, a flexspline's wave, a noncircular
-gear's pitch curve and outline), and every body instance's axis, ratio, phases and
-cylinders; gearlang.cad.codegen.script (and kinds, noncircular) hold the functions that
-build from them.
+Written for every train `gearlang cad` builds. The parameter block holds every gear's
+tooth data and the exact profile numbers gearlang derives (base radius, the involute's
+polar angle and roll angles, the root fillet's points; a bevel gear's cone, a
+flexspline's wave, a noncircular gear's pitch curve and outline, a worm wheel's throat),
+and every body instance's axis, ratio, phases and cylinders (a worm's crossed frame);
+gearlang.cad.codegen.script (and kinds, noncircular, worm) hold the functions that build
+from them.
 """
 
 from __future__ import annotations
@@ -17,6 +17,8 @@ import numpy as np
 
 from gearlang.cad.codegen.noncircular import noncircular_comment, noncircular_entry, turns_with
 from gearlang.cad.codegen.script import script_text
+from gearlang.cad.codegen.worm import (is_worm_gear, raised_wheel, wheel_fields, wheel_pair, worm_body_fields,
+                                       worm_comment, worm_helix)
 from gearlang.cad.layout.placement import Layout, Placement
 from gearlang.cad.profiles.involute import half_profile
 from gearlang.cad.profiles.wave import Wave
@@ -46,6 +48,8 @@ def kinds(layout: Layout) -> set[str]:
             out.add("involute")
             if spec.helix:
                 out.add("helical")
+            if is_worm_gear(layout, name):
+                out.add("worm")
     if layout.waves:
         out.add("wave")
     for p in layout.bodies.values():
@@ -86,7 +90,10 @@ def _pair(point: object) -> str:
 
 def _gear_lines(name: str, spec: GearSpec, layout: Layout) -> list[str]:
     """The GEARS entry of one gear: tooth data, then its profile (mm, rad); a bevel
-    gear's is its virtual spur gear's (z / cos delta teeth), a flexspline's carries its wave."""
+    gear's is its virtual spur gear's (z / cos delta teeth), a flexspline's carries its
+    wave, a worm wheel's is its raised one's and carries its throat."""
+    if wheel_pair(layout, name) is not None:
+        spec = raised_wheel(layout, name)
     delta = layout.cones.get(name)
     virtual = spec if delta is None else spec.with_(teeth=spec.teeth / math.cos(delta))
     profile = half_profile(virtual)
@@ -110,8 +117,14 @@ def _gear_lines(name: str, spec: GearSpec, layout: Layout) -> list[str]:
     fields += [f"flank_angle={_number(profile.flank_base_angle)}", f"sense={profile.flank_sense}",
                f"roll=({_number(roll[0])}, {_number(roll[1])})", f"flank_points={FLANK_POINTS}"]
     if spec.helix:
-        turns = ", ".join(f"({_number(z)}, {_number(math.degrees(a))})" for z, a in levels(spec))
-        fields.append(f"helix=({turns})")
+        helix = worm_helix(spec) if name in layout.worms else levels(spec)
+        turns = [f"({_number(z)}, {_number(math.degrees(a))})" for z, a in helix]
+        if name in layout.worms:   # a level a quarter turn: wrapped as fields
+            fields += [f"helix=({turns[0]}"] + turns[1:-1] + [f"{turns[-1]})"]
+        else:
+            fields.append(f"helix=({', '.join(turns)})")
+    if wheel_pair(layout, name) is not None:
+        fields += wheel_fields(layout, name)
     lines = _wrapped(f"    {name!r}: dict(", fields)
     lines[-1] = lines[-1].removesuffix("),") + ","
     if name in layout.waves:
@@ -170,6 +183,7 @@ def _body_lines(layout: Layout, p: Placement, colour: tuple[float, float, float]
     if p.carrier is not None:
         fields.append(f"orbit=({p.carrier!r}, {_number(p.orbit_radius)}, {_number(math.degrees(p.orbit_angle))})")
     fields += [f"turns_with={gear!r}" for gear in turns_with(layout, p)]
+    fields += worm_body_fields(layout, p)
     wave = _wave_body(layout, p)
     if wave is not None:
         return _wrapped(f"    {p.name!r}: dict(", fields + wave)
@@ -256,7 +270,7 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
             "# ellipse of perimeter 2 pi r_bore, a = r_bore + w0), the plug's shaft bore radius, and",
             "# series: c_k of t(theta) = theta + sum c_k sin(2 k theta), the ellipse parameter under",
             "# material angle theta (the neutral line keeps its length; seed 1.17.4)."]
-    lines[-1:-1] = noncircular_comment(layout)
+    lines[-1:-1] = noncircular_comment(layout) + worm_comment(layout)
     for name in train.gears:
         if name in layout.specs:
             if train.gears[name].kind is GearKind.RACK:
@@ -283,6 +297,9 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
               "# pitch curve sets the body's turn.",
               "# A body without a colour is not built (a carrier without planets): its planets ride on it.",
               "BODIES = {"]
+    if layout.worms:
+        lines[-2:-2] = ["# worm: a worm's frame, its middle (origin), x_dir towards the wheel and z_dir along",
+                        "# its axis, and its length (mm); it spins about z_dir by its ratio."]
     colours = body_colours(layout)
     orbited = {p.carrier for p in layout.bodies.values() if p.carrier is not None}
     for p in layout.bodies.values():
@@ -295,7 +312,6 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
 
 def readable_script(layout: Layout, angle: float = 0.0) -> str:
     """The whole script for `layout` posed at input angle `angle` (rad)."""
-    assert not layout.worms, "codegen refuses worm drives (cad-worm-mesh) before writing"
     return script_text(layout.train.name, parameters(layout, angle), kinds(layout))
 
 

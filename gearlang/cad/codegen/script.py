@@ -7,7 +7,7 @@ lofted through sections turned along the helix (helical, herringbone, helical ri
 as a hole in a rim, extruded (internal), racks as a polygon extruded (sheared for a
 helical mate), carriers, hubs and shafts as cylinders, every body placed with Pos and
 Rot. The functions of the other kinds (bevel, differential case, strain wave,
-noncircular) are `gearlang.cad.codegen.kinds`'; `script_text` puts together what a train needs:
+noncircular, worm drives) are `gearlang.cad.codegen.kinds`'; `script_text` puts together what a train needs:
 a line ending in a tag `#[kind]` is kept only when the train has that kind.
 """
 
@@ -32,7 +32,7 @@ is the table of points gearlang computed for it.
 import math
 import sys
 
-from build123d import (Axis, Color, Compound, Edge, Face, Pos, Rot, Shell, Solid, Wire,
+from build123d import (Axis, Color, Compound, Edge, Face, Plane, Pos, Rot, Shell, Solid, Wire,
                        export_step, export_stl)
 
 # ------------------------------------------------------------------------ parameters
@@ -188,6 +188,8 @@ def make_gear(gear: dict) -> Solid:
         return bevel_gear(gear)  #[bevel]
     if "pitch_curve" in gear:  #[noncircular]
         return noncircular_gear(gear)  #[noncircular]
+    if "throat" in gear:  #[worm]
+        return worm_wheel(gear)  #[worm]
     if "helix" in gear:  #[helical]
         return helical_gear(gear)  #[helical]
     return spur_gear(gear)  #[involute]
@@ -239,6 +241,8 @@ def body_solid(name: str, angle: float) -> Solid:
         if "rack" in GEARS[gear]:   # a rack never turns: it slides with its body  #[rack]
             spin = 0.0  #[rack]
         solid = Pos(x, y, z) * Rot(0, 0, spin) * gear_solid(gear)
+        if "worm" in body:   # on its crossed axis beside its wheel  #[worm]
+            solid = worm_placed(gear_solid(gear), body["worm"], spin)  #[worm]
         if "orient" in body and "cone" in GEARS[gear]:  #[bevel]
             apex, tilt, azimuth = body["orient"]  #[bevel]
             if "orbit" in body:   # a pinion rides round with its case  #[bevel]
@@ -298,7 +302,7 @@ if __name__ == "__main__":
 '''
 
 _TAG = re.compile(r"  #\[(\w+)\]$")
-KINDS = ("involute", "helical", "rack", "carrier", "bevel", "case", "wave", "noncircular")
+KINDS = ("involute", "helical", "rack", "carrier", "bevel", "case", "wave", "noncircular", "worm")
 
 
 def _select(text: str, kinds: set[str]) -> str:

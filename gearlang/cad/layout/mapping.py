@@ -28,9 +28,9 @@ def _number(value: sympy.Expr | None, train: Train) -> float | None:
     return float(bound)
 
 
-def cad_diagnostics(train: Train, codegen: bool = False) -> list[Diagnostic]:
-    """Everything in `train` that stops the CAD build (`codegen`: the script), as
-    diagnostics with spans."""
+def cad_diagnostics(train: Train) -> list[Diagnostic]:
+    """Everything in `train` that stops the CAD build (and so `gearlang codegen`'s
+    script, which writes every train `gearlang cad` builds), as diagnostics with spans."""
     out: list[Diagnostic] = []
     for gear in train.gears.values():
         spans = gear.attribute_spans
@@ -56,7 +56,7 @@ def cad_diagnostics(train: Train, codegen: bool = False) -> list[Diagnostic]:
                                   "or on the gear"))
     for mesh in train.meshes:
         if mesh.kind is MeshKind.WORM:
-            out.extend(_worm_refusals(train, mesh, codegen))
+            out.extend(_worm_refusals(train, mesh))
         elif mesh.kind not in SUPPORTED_MESHES and mesh.transmission is None:
             labels = [Label(train.gears[n].span, f"`{n}` declared here")
                       for n in (mesh.a, mesh.b) if n in train.gears]
@@ -70,16 +70,9 @@ def cad_diagnostics(train: Train, codegen: bool = False) -> list[Diagnostic]:
     return out
 
 
-def _worm_refusals(train: Train, mesh, codegen: bool) -> list[Diagnostic]:
-    """What stops a worm mesh: codegen does not write worm drives; the CAD room builds the
-    ZI worm and an unshifted throated wheel only (gearlang.cad.layout.worm)."""
-    if codegen:
-        return [error(
-            "cad-worm-mesh", f"`gearlang codegen` does not write worm drives yet (`{mesh.a} -- {mesh.b}`)",
-            mesh.span, label="no worm thread or worm wheel in the script",
-            notes=("`gearlang cad` builds the pair (a ZI worm and its throated helical wheel)",),
-            help="build the worm drive with `gearlang cad FILE -o drive.step`; codegen writes "
-                 "scripts of every other train `gearlang cad` builds")]
+def _worm_refusals(train: Train, mesh) -> list[Diagnostic]:
+    """What stops a worm mesh: the CAD room (and codegen) builds the ZI worm and an
+    unshifted throated wheel only (gearlang.cad.layout.worm)."""
     wheel = train.gears[mesh.b] if train.gears[mesh.a].kind is GearKind.WORM else train.gears[mesh.a]
     shift = _number(wheel.profile_shift, train)
     if shift:
