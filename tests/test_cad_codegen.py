@@ -1,9 +1,9 @@
 """`gearlang codegen` rebuilds what `gearlang cad` builds, body for body.
 
 For every example, every stdlib component (in an example that uses it, or else in its
-documented example), and small trains of every kind the CAD commands build but worms
-(herringbone, helical ring, helical rack, bevel pair, differential, strain wave,
-noncircular: written below), the generated script runs under the venv's python and each
+documented example), and small trains of every kind the CAD commands build (herringbone,
+helical ring, helical rack, bevel pair, differential, strain wave, noncircular, worm
+pair: written below), the generated script runs under the venv's python and each
 body must match `build_parts` (the suite runs SAMPLE, one small train of each kind;
 benchmarks/sweeps/test_cad_sweeps.py runs every case): the same names in the same order,
 volume to VOLUME_REL, and bounding box and centre of mass to PLACE_MM (so that a
@@ -54,7 +54,7 @@ PLACE_MM = 1e-5
 # examples the CAD diagnostics refuse (mapping.cad_diagnostics, refusals.layout_diagnostics:
 # what both `gearlang cad` and `gearlang codegen` refuse), with the reason;
 # test_codegen_refuses_what_cad_refuses checks that they are refused, for that reason only
-REFUSED: dict[str, str] = {"examples/worm_reducer.gear": "cad-worm-mesh"}   # noncircular.gear is built since the noncircular branch
+REFUSED: dict[str, str] = {}   # worm_reducer.gear is written since the wormgen branch
 # stdlib components whose `// example:` train the CAD commands refuse, and why: the
 # Ravigneaux set's two suns would share one face plane (the layout puts meshing gears on one
 # plane; its long planet would have to span two), so clearance.py refuses it
@@ -192,9 +192,22 @@ train small_noncircular {
 }
 """
 
+# tests/test_worm_cad.py's small pair with a 6-tooth wheel, the fewest teeth cad builds it with
+SMALL_WORM = """
+train small_worm {
+    module 1mm
+    ground frame
+    worm w (starts = 1, diameter_factor = 8, hand = right, face_width = 5mm)
+    gear wheel (teeth = 6, face_width = 5mm)
+    revolute w, wheel -> frame
+    mesh w -- wheel (backlash = 0.1mm)
+    analyze { input w  output wheel }
+}
+"""
+
 KINDS = {"small_herringbone": SMALL_HERRINGBONE, "helical_ring": HELICAL_RING, "small_bevel": SMALL_BEVEL,
          "small_differential": SMALL_DIFFERENTIAL, "small_harmonic": SMALL_HARMONIC,
-         "small_noncircular": SMALL_NONCIRCULAR}
+         "small_noncircular": SMALL_NONCIRCULAR, "small_worm": SMALL_WORM}
 
 
 def _component_example(path: Path) -> str:
@@ -466,8 +479,10 @@ def test_every_kind_gets_its_functions() -> None:
              "helical_rack": {"rack_bar", "helical_gear"}, "small_bevel": {"heel_point", "bevel_gear", "about_apex"},
              "small_differential": {"heel_point", "bevel_gear", "about_apex", "differential_case"},
              "small_harmonic": {"wave_parameter", "deformed", "flexspline", "wave_generator"},
-             "small_noncircular": {"noncircular_gear", "output_angle", "noncircular_turn"}}
+             "small_noncircular": {"noncircular_gear", "output_angle", "noncircular_turn"},
+             "small_worm": {"helical_gear", "worm_wheel", "worm_placed"}}
     specific = set().union(*needs.values()) | {"carrier"}
+    assert "worm_wheel" in specific and set(needs) == {*KINDS, "helical_rack"}
     for name, source in {**KINDS, "helical_rack": HELICAL_RACK}.items():
         model = _compile(source)
         text = write_script(prepare(model, model.trains[0]))

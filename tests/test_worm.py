@@ -195,13 +195,11 @@ def test_report_and_json_carry_the_worm() -> None:
     assert "efficiency, worm driving" in text
 
 
-def test_cad_builds_worm_meshes_and_codegen_refuses_them() -> None:
-    """`gearlang cad` builds worm pairs (tests/test_worm_cad.py); `codegen` refuses them."""
+def test_cad_builds_worm_meshes() -> None:
+    """`gearlang cad` and `codegen` build worm pairs (tests/test_worm_cad.py, test_cad_codegen.py)."""
     from gearlang.cad.layout.mapping import cad_diagnostics
     result = run()
     assert cad_diagnostics(result.model.trains[0]) == []
-    found = [d.code for d in cad_diagnostics(result.model.trains[0], codegen=True)]
-    assert found == ["cad-worm-mesh"]
 
 
 def test_cad_refuses_a_shifted_worm_wheel() -> None:
@@ -234,8 +232,9 @@ def test_shaft_angle_of_90_degrees_is_accepted() -> None:
     assert "worm-shaft-angle" not in codes(run(attrs="kind = worm, shaft_angle = 90deg"))
 
 
-def test_codegen_command_refuses_the_worm_example(tmp_path) -> None:
-    """`gearlang codegen` on examples/worm_reducer.gear: a located cad-worm-mesh, exit 1, no file."""
+def test_codegen_command_writes_the_worm_example(tmp_path) -> None:
+    """`gearlang codegen` on examples/worm_reducer.gear, as a user runs it: exit 0, a script
+    with the worm drive's functions (its solids: tests/test_cad_codegen.py and the sweep)."""
     import os
     import subprocess
     import sys
@@ -245,6 +244,6 @@ def test_codegen_command_refuses_the_worm_example(tmp_path) -> None:
     env = dict(os.environ, PYTHONPATH=str(root))
     done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", "examples/worm_reducer.gear", "-o", str(out)],
                           capture_output=True, text=True, cwd=root, env=env)
-    assert done.returncode == 1 and not out.exists(), done.stderr
-    assert "error[cad-worm-mesh]" in done.stderr and "worm_reducer.gear:27:5" in done.stderr
-    assert "Traceback" not in done.stderr and "cad-bad-teeth" not in done.stderr
+    assert done.returncode == 0, done.stderr
+    text = out.read_text(encoding="utf-8")
+    assert "def worm_wheel(" in text and "def worm_placed(" in text and "Traceback" not in done.stderr

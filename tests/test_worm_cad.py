@@ -182,14 +182,54 @@ def test_small_worm_pair_meshes_with_its_backlash() -> None:
     assert report.ok
 
 
-def test_codegen_still_refuses_worm_drives(capsys) -> None:
-    """`gearlang codegen` does not write worm drives: `cad-worm-mesh`, exit 1."""
-    model = compile_file(EXAMPLE).model
-    for train in model.trains:
-        assert {d.code for d in cad_diagnostics(train, codegen=True)} == {"cad-worm-mesh"}
-        assert not cad_diagnostics(train)
-    assert cli.main(["codegen", str(EXAMPLE), "-o", "-"]) == 1
-    assert "cad-worm-mesh" in capsys.readouterr().err
+def test_codegen_writes_the_worm_example() -> None:
+    """`gearlang codegen`'s script of examples/worm_reducer.gear's reducer (the command's
+    exit 0: tests/test_worm.py): the ZI worm and its throated wheel as build123d functions,
+    the worm's frame and the wheel's throat as the hand formulas give them: the worm (60 mm
+    long, as given) centred at the wheel's mid face (b2 = 30 mm), a = m_x (q + z2) / 2 =
+    100 mm from the wheel's axis along x_dir, z_dir normal to it and to the wheel's axis;
+    throat tube r_t = a - (z2 + 2) m_x / 2 = 16 mm, tips on r_e2. (The script's solids
+    against `gearlang cad`'s: benchmarks/sweeps/test_cad_sweeps.py.)"""
+    import ast
+    from gearlang.cad.codegen import write_script
+    text = write_script(_reducer_layout())
+    assert "import gearlang" not in text and "from gearlang" not in text
+    tree = ast.parse(text)
+    functions = {node.name for node in tree.body if isinstance(node, ast.FunctionDef)}
+    assert {"helical_gear", "worm_wheel", "worm_placed"} <= functions
+
+    def value(node: ast.expr) -> object:   # the parameter block: literals and dict(...) calls
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict":
+            return {k.arg: value(k.value) for k in node.keywords}
+        if isinstance(node, ast.Dict):
+            return {ast.literal_eval(k): value(v) for k, v in zip(node.keys, node.values)}
+        return ast.literal_eval(node)
+    values = {node.targets[0].id: value(node.value) for node in tree.body
+              if isinstance(node, ast.Assign) and node.targets[0].id in ("GEARS", "BODIES")}
+    wheel_axis, frame = values["BODIES"]["wheel"]["axis"], values["BODIES"]["w"]["worm"]
+    (ox, oy, oz), n, d = frame["origin"], frame["x_dir"], frame["z_dir"]
+    assert oz == pytest.approx(30 / 2) and frame["length"] == pytest.approx(60)   # the example gives it
+    assert math.hypot(wheel_axis[0] - ox, wheel_axis[1] - oy) == pytest.approx(M_X * (Q + Z2) / 2)
+    assert (ox + 100 * n[0], oy + 100 * n[1]) == pytest.approx(tuple(wheel_axis))
+    assert sum(a * b for a, b in zip(n, d)) == pytest.approx(0, abs=1e-12) and d[2] == 0 and n[2] == 0
+    a, tube, height = values["GEARS"]["wheel"]["throat"]
+    assert (a, tube, height) == pytest.approx((M_X * (Q + Z2) / 2, M_X * (Q + Z2) / 2 - (Z2 + 2) * M_X / 2, 15))
+    wheel, r_a2 = values["GEARS"]["wheel"], (Z2 + 2) * M_X / 2
+    # tips raised to the blank's r_e2 = r_a2 + 3 m_x / (z1 + 2) = 87 mm, where the tooth
+    # comes to a point short of it: the tip circle is where the land narrows to 0.05 m_n
+    assert wheel["pitch_radius"] + wheel["addendum"] * wheel["module"] == pytest.approx(r_a2 + 3 * M_X / (Z1 + 2))
+    assert r_a2 < wheel["tip_radius"] < r_a2 + 3 * M_X / (Z1 + 2)
+
+
+def test_codegen_refuses_a_shifted_worm_wheel(tmp_path, capsys) -> None:
+    """What `gearlang cad` refuses codegen refuses too: a shifted wheel, a located
+    cad-unsupported-mesh, exit 1, no script."""
+    spec, out = tmp_path / "shifted.gear", tmp_path / "model.py"
+    spec.write_text(SMALL.replace("teeth = 14,", "teeth = 14, profile_shift = 0.5,"), encoding="utf-8")
+    assert cli.main(["codegen", str(spec), "-o", str(out)]) == 1 and not out.exists()
+    err = capsys.readouterr().err
+    assert "error[cad-unsupported-mesh]" in err and "shifted.gear:6:" in err, err
+    assert "cad-worm-mesh" not in err and "Traceback" not in err
 
 
 def test_the_worm_has_no_planar_outline_but_its_wheel_has() -> None:

@@ -1,9 +1,8 @@
 """`gearlang codegen`: a standalone build123d script that rebuilds what `gearlang cad` builds.
 
-Every train gets the readable script (`readable`: parameters, then one plain build123d
-function per kind of solid, the involute written as its equation; the functions are
-`script`'s, `kinds`' and `noncircular`'s). Worm drives are refused before it is written
-(`cad-worm-mesh`, gearlang.cad.layout.mapping).
+Every train `gearlang cad` builds gets the readable script (`readable`: parameters, then
+one plain build123d function per kind of solid, the involute written as its equation; the
+functions are `script`'s, `kinds`', `noncircular`'s and `worm`'s).
 """
 
 from __future__ import annotations
