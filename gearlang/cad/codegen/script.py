@@ -223,9 +223,9 @@ def pose(name: str, angle: float) -> tuple[float, float, float]:
 
 def body_solid(name: str, angle: float) -> Solid:
     """Body `name` placed at input angle `angle` (deg): its gears (on a hub when there
-    are several; a bevel mate turned about the common apex), else its carrier plate and
-    pins (a differential case), else its shaft; a flexspline deformed where its wave
-    generator stands, a wave generator's plug."""
+    are several; a bevel mate turned about the common apex, a worm on its crossed axis),
+    else its carrier plate and pins (a differential case), else its shaft; a flexspline
+    deformed where its wave generator stands, a wave generator's plug."""
     body = BODIES[name]
     x, y, turn = pose(name, angle)
     if "generator" in body:   # a flexspline, in the wave generator's frame  #[wave]

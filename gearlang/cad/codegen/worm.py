@@ -32,8 +32,8 @@ def worm_wheel(gear: dict) -> Solid:
 
 def worm_placed(solid: Solid, worm: dict, spin: float) -> Solid:
     """The worm (built on +z from 0 to its length) turned by `spin` deg about its axis,
-    its middle at the origin, local x along n (towards the wheel) and local z along
-    d = z x n: the crossed axis beside its wheel."""
+    its middle at worm["origin"], local x along n (x_dir, towards the wheel) and local z
+    along d = z x n (z_dir): the crossed axis beside its wheel."""
     frame = Plane(origin=worm["origin"], x_dir=worm["x_dir"], z_dir=worm["z_dir"])
     return frame.location * (Pos(0, 0, -worm["length"] / 2) * Rot(0, 0, spin) * solid)
 '''
