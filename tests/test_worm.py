@@ -230,20 +230,3 @@ def test_a_worm_mesh_takes_no_transmission_function() -> None:
 
 def test_shaft_angle_of_90_degrees_is_accepted() -> None:
     assert "worm-shaft-angle" not in codes(run(attrs="kind = worm, shaft_angle = 90deg"))
-
-
-def test_codegen_command_writes_the_worm_example(tmp_path) -> None:
-    """`gearlang codegen` on examples/worm_reducer.gear, as a user runs it: exit 0, a script
-    with the worm drive's functions (its solids: tests/test_cad_codegen.py and the sweep)."""
-    import os
-    import subprocess
-    import sys
-    from pathlib import Path
-    root = Path(__file__).resolve().parent.parent
-    out = tmp_path / "worm.py"
-    env = dict(os.environ, PYTHONPATH=str(root))
-    done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", "examples/worm_reducer.gear", "-o", str(out)],
-                          capture_output=True, text=True, cwd=root, env=env)
-    assert done.returncode == 0, done.stderr
-    text = out.read_text(encoding="utf-8")
-    assert "def worm_wheel(" in text and "def worm_placed(" in text and "Traceback" not in done.stderr

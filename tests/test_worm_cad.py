@@ -184,7 +184,7 @@ def test_small_worm_pair_meshes_with_its_backlash() -> None:
 
 def test_codegen_writes_the_worm_example() -> None:
     """`gearlang codegen`'s script of examples/worm_reducer.gear's reducer (the command's
-    exit 0: tests/test_worm.py): the ZI worm and its throated wheel as build123d functions,
+    exit 0: benchmarks/sweeps/test_worm_sweep.py): the ZI worm and its throated wheel as build123d functions,
     the worm's frame and the wheel's throat as the hand formulas give them: the worm (60 mm
     long, as given) centred at the wheel's mid face (b2 = 30 mm), a = m_x (q + z2) / 2 =
     100 mm from the wheel's axis along x_dir, z_dir normal to it and to the wheel's axis;

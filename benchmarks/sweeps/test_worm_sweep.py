@@ -2,8 +2,9 @@
 pitch of the worm, for both trains (tests/test_worm_cad.py checks a small pair at one):
 no overlap and the flanks touching (the example's meshes have no backlash), and the
 solids valid; the small pair through `gearlang cad --check` (three poses, its flanks
-j_t cos(alpha_n) cos(gamma) / 2 apart) and the example written to STEP. Minutes a pose on
-a loaded machine (the throat's boolean on every helicoidal flank).
+j_t cos(alpha_n) cos(gamma) / 2 apart), the example written to STEP and by `gearlang
+codegen` (8 s: the command's layout checks; the script's solids are test_cad_sweeps').
+Minutes a pose on a loaded machine (the throat's boolean on every helicoidal flank).
 
     python -m pytest benchmarks/sweeps/test_worm_sweep.py -q
 """
@@ -74,3 +75,19 @@ def test_cad_writes_the_worm_example_to_step(tmp_path: Path) -> None:
     out = tmp_path / "reducer.step"
     assert cli.main(["cad", str(EXAMPLE), "--train", "reducer", "-o", str(out)]) == 0
     assert out.stat().st_size > 1000
+
+
+def test_codegen_command_writes_the_worm_example(tmp_path: Path) -> None:
+    """`gearlang codegen` on examples/worm_reducer.gear, as a user runs it: exit 0, a script
+    with the worm drive's functions (tests/test_worm_cad.py checks its numbers)."""
+    import os
+    import subprocess
+    import sys
+    root = EXAMPLE.parents[1]
+    out = tmp_path / "worm.py"
+    env = dict(os.environ, PYTHONPATH=str(root))
+    done = subprocess.run([sys.executable, "-m", "gearlang", "codegen", "examples/worm_reducer.gear", "-o", str(out)],
+                          capture_output=True, text=True, cwd=root, env=env)
+    assert done.returncode == 0, done.stderr
+    text = out.read_text(encoding="utf-8")
+    assert "def worm_wheel(" in text and "def worm_placed(" in text and "Traceback" not in done.stderr
