@@ -47,7 +47,7 @@ ANGLE = 0.37   # rad: not a multiple of any pitch, so every body has moved off i
 # ANGLE: herringbone 9e-8 and 1.3e-6 mm, helical ring 1.6e-7 and 3e-9 mm, helical rack
 # 6e-9 and 7e-9 mm, bevel pair 4e-9 and 1e-10 mm, differential 6e-9 and 1.5e-10 mm, strain
 # wave 1.5e-8 and 6e-10 mm, noncircular 5.2e-7 and 8e-8 mm (cubic splines through the
-# rack-cut points against gearlang's degree-7 refit of them), worm pair 2.3e-8 and 9e-8 mm
+# rack-cut points against gearlang's degree-7 refit of them), worm pair 1.8e-7 and 9e-8 mm
 # (the thread lofted every 3 deg against gearlang's face-by-face helicoid; the example's
 # reducer 6.1e-8 and 3.9e-6 mm, its hoist 1.4e-8 and 3.5e-8 mm).
 VOLUME_REL = 1e-5
@@ -194,13 +194,13 @@ train small_noncircular {
 }
 """
 
-# tests/test_worm_cad.py's small pair with a 6-tooth wheel, the fewest teeth cad builds it with
+# tests/test_worm_cad.py's small pair with a 3-tooth wheel, the fewest teeth cad builds a gear with
 SMALL_WORM = """
 train small_worm {
     module 1mm
     ground frame
     worm w (starts = 1, diameter_factor = 8, hand = right, face_width = 5mm)
-    gear wheel (teeth = 6, face_width = 5mm)
+    gear wheel (teeth = 3, face_width = 5mm)
     revolute w, wheel -> frame
     mesh w -- wheel (backlash = 0.1mm)
     analyze { input w  output wheel }
@@ -226,10 +226,11 @@ SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear", "spur
 ring, a carrier with pins), the seed three-link pair, a spur rack and pinion, a helical
 pair, a helical rack, a small bevel pair and a small noncircular pair. Every other case,
 the small herringbone, helical ring, differential and strain wave of KINDS among them
-(10-20 s each: lofts and sewing), the small worm pair (35 s: the throat's boolean on
-either side), compound bodies, shafts, the eight-speed automatic and the examples' own
-(the worm reducer's two trains 140 and 200 s), is rebuilt by benchmarks/sweeps/test_cad_sweeps.py; every kind's script
-is still written and checked for its functions by test_every_kind_gets_its_functions."""
+(10-20 s each: lofts and sewing), the small worm pair (12 s: the thread's loft and the
+throat's boolean), compound bodies, shafts, the eight-speed automatic and the examples'
+own (the worm reducer's two trains 140 and 200 s), is rebuilt by
+benchmarks/sweeps/test_cad_sweeps.py; every kind's script is still written and checked
+for its functions by test_every_kind_gets_its_functions."""
 
 
 def _cases(sample: bool = False) -> list:
