@@ -1,9 +1,9 @@
 """`gearlang codegen` rebuilds what `gearlang cad` builds, body for body.
 
 For every example, every stdlib component (in an example that uses it, or else in its
-documented example), and small trains of every kind the CAD commands build but worms
-(herringbone, helical ring, helical rack, bevel pair, differential, strain wave,
-noncircular: written below), the generated script runs under the venv's python and each
+documented example), and small trains of every kind the CAD commands build (herringbone,
+helical ring, helical rack, bevel pair, differential, strain wave, noncircular, worm
+pair: written below), the generated script runs under the venv's python and each
 body must match `build_parts` (the suite runs SAMPLE, one small train of each kind;
 benchmarks/sweeps/test_cad_sweeps.py runs every case): the same names in the same order,
 volume to VOLUME_REL, and bounding box and centre of mass to PLACE_MM (so that a
@@ -47,14 +47,16 @@ ANGLE = 0.37   # rad: not a multiple of any pitch, so every body has moved off i
 # ANGLE: herringbone 9e-8 and 1.3e-6 mm, helical ring 1.6e-7 and 3e-9 mm, helical rack
 # 6e-9 and 7e-9 mm, bevel pair 4e-9 and 1e-10 mm, differential 6e-9 and 1.5e-10 mm, strain
 # wave 1.5e-8 and 6e-10 mm, noncircular 5.2e-7 and 8e-8 mm (cubic splines through the
-# rack-cut points against gearlang's degree-7 refit of them).
+# rack-cut points against gearlang's degree-7 refit of them), worm pair 1.8e-7 and 9e-8 mm
+# (the thread lofted every 3 deg against gearlang's face-by-face helicoid; the example's
+# reducer 6.1e-8 and 3.9e-6 mm, its hoist 1.4e-8 and 3.5e-8 mm).
 VOLUME_REL = 1e-5
 PLACE_MM = 1e-5
 
 # examples the CAD diagnostics refuse (mapping.cad_diagnostics, refusals.layout_diagnostics:
 # what both `gearlang cad` and `gearlang codegen` refuse), with the reason;
 # test_codegen_refuses_what_cad_refuses checks that they are refused, for that reason only
-REFUSED: dict[str, str] = {"examples/worm_reducer.gear": "cad-worm-mesh"}   # noncircular.gear is built since the noncircular branch
+REFUSED: dict[str, str] = {}   # worm_reducer.gear is written since the wormgen branch
 # stdlib components whose `// example:` train the CAD commands refuse, and why: the
 # Ravigneaux set's two suns would share one face plane (the layout puts meshing gears on one
 # plane; its long planet would have to span two), so clearance.py refuses it
@@ -192,9 +194,22 @@ train small_noncircular {
 }
 """
 
+# tests/test_worm_cad.py's small pair with a 3-tooth wheel, the fewest teeth cad builds a gear with
+SMALL_WORM = """
+train small_worm {
+    module 1mm
+    ground frame
+    worm w (starts = 1, diameter_factor = 8, hand = right, face_width = 5mm)
+    gear wheel (teeth = 3, face_width = 5mm)
+    revolute w, wheel -> frame
+    mesh w -- wheel (backlash = 0.1mm)
+    analyze { input w  output wheel }
+}
+"""
+
 KINDS = {"small_herringbone": SMALL_HERRINGBONE, "helical_ring": HELICAL_RING, "small_bevel": SMALL_BEVEL,
          "small_differential": SMALL_DIFFERENTIAL, "small_harmonic": SMALL_HARMONIC,
-         "small_noncircular": SMALL_NONCIRCULAR}
+         "small_noncircular": SMALL_NONCIRCULAR, "small_worm": SMALL_WORM}
 
 
 def _component_example(path: Path) -> str:
@@ -211,9 +226,11 @@ SAMPLE = ("examples/seed/planetary.gear", "examples/seed/three_link.gear", "spur
 ring, a carrier with pins), the seed three-link pair, a spur rack and pinion, a helical
 pair, a helical rack, a small bevel pair and a small noncircular pair. Every other case,
 the small herringbone, helical ring, differential and strain wave of KINDS among them
-(10-20 s each: lofts and sewing), compound bodies, shafts, the eight-speed automatic and
-the examples' own, is rebuilt by benchmarks/sweeps/test_cad_sweeps.py; every kind's script
-is still written and checked for its functions by test_every_kind_gets_its_functions."""
+(10-20 s each: lofts and sewing), the small worm pair (12 s: the thread's loft and the
+throat's boolean), compound bodies, shafts, the eight-speed automatic and the examples'
+own (the worm reducer's two trains 140 and 200 s), is rebuilt by
+benchmarks/sweeps/test_cad_sweeps.py; every kind's script is still written and checked
+for its functions by test_every_kind_gets_its_functions."""
 
 
 def _cases(sample: bool = False) -> list:
@@ -466,8 +483,10 @@ def test_every_kind_gets_its_functions() -> None:
              "helical_rack": {"rack_bar", "helical_gear"}, "small_bevel": {"heel_point", "bevel_gear", "about_apex"},
              "small_differential": {"heel_point", "bevel_gear", "about_apex", "differential_case"},
              "small_harmonic": {"wave_parameter", "deformed", "flexspline", "wave_generator"},
-             "small_noncircular": {"noncircular_gear", "output_angle", "noncircular_turn"}}
+             "small_noncircular": {"noncircular_gear", "output_angle", "noncircular_turn"},
+             "small_worm": {"helical_gear", "worm_wheel", "worm_placed"}}
     specific = set().union(*needs.values()) | {"carrier"}
+    assert "worm_wheel" in specific and set(needs) == {*KINDS, "helical_rack"}
     for name, source in {**KINDS, "helical_rack": HELICAL_RACK}.items():
         model = _compile(source)
         text = write_script(prepare(model, model.trains[0]))
