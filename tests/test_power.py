@@ -366,7 +366,10 @@ def test_non_linear_symbolic_teeth_are_skipped():
     kit.gear("sun", (n_ + 1) ** 50).carrier("arm").gear("planet", 21, count=3).ring("annulus", 72)
     kit.revolute("sun", "arm", "annulus").revolute("planet", base="arm")
     kit.mesh("sun", "planet").mesh("planet", "annulus").analyze(["sun"], ["arm"], ["annulus"])
-    assert circulating_power(kit.build()) == ([], [])
+    flows, notes = circulating_power(kit.build())
+    assert flows == [] and [(d.code, d.message) for d in notes] == [(
+        "no-mesh-powers", "no mesh powers for `sun` -> `arm`: meshes with free tooth counts not linear "
+        "in the params would swell the exact solve")]
 
 
 def test_eq_1_32_is_the_seeds_quantity_beside_gearlangs_own():
@@ -429,3 +432,25 @@ def test_plain_helpers_add_a_known_and_an_unknown_torque_on_one_body():
     rows = [{"a": sympy.Integer(20), "b": sympy.Integer(40)}]
     (lam,), reactions, _ = mesh_loads(rows, ["a", "b"], {"a": sympy.Integer(3)}, ["a"])
     assert lam == 0 and reactions == {"a": -3}
+
+
+def test_free_teeth_on_more_than_six_meshes_say_there_are_no_mesh_powers() -> None:
+    """Four planets written one by one (8 meshes) with free teeth: the mesh powers are not
+    solved symbolically, and the block says so (they were left out silently: found by the
+    10,000-train oracle run, seed 109710). With values the same train gets its flow."""
+    from gearlang.analysis.api import analyze
+    planets = "".join(f"    gear p{i} (teeth = Np)\n" for i in range(1, 5))
+    meshes = "".join(f"    mesh sun -- p{i}\n    mesh p{i} -- annulus\n" for i in range(1, 5))
+    text = ("{params}train epicyclic {{\n    module 2mm\n    ground frame\n    gear sun (teeth = Ns)\n"
+            "    carrier arm\n" + planets + "    ring annulus (teeth = 59)\n"
+            "    revolute sun, arm, annulus -> frame\n    revolute p1, p2, p3, p4 -> arm\n" + meshes +
+            "    analyze {{ input annulus  output arm  held sun }}\n}}\n")
+    free = analyze(text.format(params='param Ns "sun"\nparam Np "planet"\n'))
+    (train,) = free.trains
+    assert train.circulating_power == []
+    notes = [d for d in free.diagnostics if d.code == "no-mesh-powers"]
+    assert len(notes) == 1 and "8 meshes with free tooth counts" in notes[0].message
+    bound = analyze(text.format(params="param Ns = 19\nparam Np = 20\n"))
+    (flow,) = bound.trains[0].circulating_power
+    assert flow.g == sympy.Rational(59, 78)   # ring -> arm, sun held: N_r / (N_s + N_r) = 59/78 (Eq. 1.23)
+    assert not [d for d in bound.diagnostics if d.code == "no-mesh-powers"]

@@ -34,6 +34,7 @@ from gearlang.exact import as_expr
 
 Expr = sympy.Expr
 SYMBOLIC_LIMIT = 6
+FREE_TEETH = "meshes with free tooth counts"
 """Meshes with free tooth counts beyond which the symbolic solve swells (then: skipped)."""
 
 
@@ -235,10 +236,10 @@ def _flow(train: Train, analysis: Analysis, state: str | None) -> tuple[PowerFlo
     held = tuple(analysis.held) + tuple(brakes)
     system = _System(train, held, clutches)
     free = [as_expr(c) for row in system.rows for c in row.values() if not as_expr(c).is_number]
-    if free and (len(system.rows) > SYMBOLIC_LIMIT
-                 or any(not c.is_polynomial() or sympy.Poly(c).total_degree() > 1 for c in free)):
-        return None, (f"{len(system.rows)} meshes with free tooth counts: give the params values "
-                      "for the mesh powers")
+    if free and any(not c.is_polynomial() or sympy.Poly(c).total_degree() > 1 for c in free):
+        return None, f"{FREE_TEETH} not linear in the params would swell the exact solve"
+    if free and len(system.rows) > SYMBOLIC_LIMIT:
+        return None, f"{len(system.rows)} {FREE_TEETH} are too many to solve symbolically"
     find = system.groups.find
     source, sink = find(analysis.inputs[0]), find(analysis.outputs[0])
     if source not in system.variables or sink not in system.variables:
@@ -350,6 +351,10 @@ def circulating_power(train: Train, analysis: Any = None) -> tuple[list[PowerFlo
         for state in states:
             flow, why = _flow(train, block, state)
             if flow is None:
+                if why is not None and FREE_TEETH in why:   # said, not silently left out
+                    diagnostics.append(note(
+                        "no-mesh-powers", f"no mesh powers for `{block.inputs[0]}` -> `{block.outputs[0]}`: {why}",
+                        block.span, help="give the tooth-count params values, e.g. `param Ns = 30`"))
                 continue
             flows.append(flow)
             worst = _worst(flow)

@@ -259,6 +259,10 @@ def _motion_problems(ta: Any, desc: TrainD, value: _Values) -> list[str]:
     return out
 
 
+SYMBOLIC_MESHES = 6
+"""Meshes with free teeth that gearlang's mesh powers still solve exactly (docs/errors.md)."""
+
+
 def _power_problems(ta: Any, desc: TrainD, value: _Values, known: list[str]) -> list[str]:
     moving = any(m.carrier != desc.ground for m in desc.meshes if m.kind in ("external", "internal", "harmonic"))
     expected = []
@@ -270,6 +274,12 @@ def _power_problems(ta: Any, desc: TrainD, value: _Values, known: list[str]) -> 
                     if flow is not None:
                         expected.append((block, state, flow))
     got = list(ta.circulating_power)
+    rows = sum(1 for m in desc.meshes if m.kind in ("external", "internal"))
+    if not got and expected and desc.free and rows > SYMBOLIC_MESHES:
+        # the documented limit (docs/errors.md, no-mesh-powers): free teeth and more than six
+        # meshes are not solved symbolically; each block must say so, never stay silent
+        said = sum(1 for d in ta.diagnostics if d.code == "no-mesh-powers")
+        return [] if said == len(expected) else [f"{said} no-mesh-powers notes, expected {len(expected)}"]
     if len(got) != len(expected):
         return [f"{len(got)} power flows, expected {len(expected)}"]
     out = []
