@@ -19,6 +19,7 @@ References (printed numbers are quoted in each test):
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy
@@ -374,6 +375,24 @@ def test_internal_interference_limits():
                      kind=MeshKind.INTERNAL)
     # KHK: z1/z2 >= 1 - tan(a_a2)/tan(a_w); 18/54 = 0.333 < 1 - 0.2232/0.3640 = 0.387
     assert "involute-interference" in codes(hub) and "internal-interference" not in codes(hub)
+
+
+
+@pytest.mark.parametrize("z1, z2, x_ring", [(23, 39, 0), (15, 31, 0), (30, 34, 0), (20, 38, R(-2, 10))])
+def test_internal_interference_help_names_the_fewest_ring_teeth_that_clear(z1, z2, x_ring):
+    """G6 of the oracle run: the help said "at least 10-12" where a 23-tooth pinion needs 17
+    (the scan over z1 15..70 at module 2 found 17-19). The count it now gives must clear and
+    one tooth fewer must not, with the same shift."""
+    def interferes(teeth):
+        ring = gear("r", teeth, kind=GearKind.INTERNAL, x=x_ring)
+        _, diags = pair_of(gear("p", z1), ring, kind=MeshKind.INTERNAL)
+        return [d for d in diags if d.code == "internal-interference"]
+    found = interferes(z2)
+    assert found
+    need = int(re.search(r"give `r` at least (\d+) teeth \((\d+) more", found[0].help).group(1))
+    assert need > z2 and need - z1 == int(re.search(r"\((\d+) more", found[0].help).group(1))
+    assert not interferes(need)
+    assert interferes(need - 1) or need - 1 == z2
 
 
 def test_pitch_line_speed_from_a_drive():

@@ -245,3 +245,22 @@ def test_g4_free_teeth_drive_torque_without_balance() -> None:
     case = _g4_case("symbol")
     assert _errors(case) == {"drive-mismatch"}
     assert check(case).kind == "agreed"
+
+
+def test_g6_chain_rings_clear_their_pinions() -> None:
+    """G6 (the generator's; found by the 10k oracle run of 21 December 2026, seed 107990): a
+    chain drew a 23-tooth pinion in a 39-tooth ring, 16 more, which trims (gearlang's
+    `internal-interference` was right). Chains now draw rings 19-60 teeth more than their
+    pinion; the seed's train agrees in the full analysis (where the run met it: every tenth
+    seed is analysed in full), and no chain of 600 seeds draws fewer."""
+    case = any_case(random.Random(107990))
+    verdict = check(case, full=True)
+    assert "internal" in case.tags and verdict.kind == "agreed", explain(case, verdict)
+    from tests.fuzz.train_gen import chain
+    for seed in range(600):
+        desc = chain(random.Random(seed)).desc
+        for m in desc.meshes:
+            a, b = desc.gears[m.a], desc.gears[m.b]
+            if m.kind == "internal" and m.carrier == desc.ground:
+                ring, pinion = (a, b) if a.kind == "internal" else (b, a)
+                assert ring.teeth - pinion.teeth >= 19, (seed, m.name)

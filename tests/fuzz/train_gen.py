@@ -7,7 +7,10 @@ from gearlang: coaxial planets (N_r = N_s + 2 N_p; stepped N_s + N_p1 = N_r - N_
 centre triangle of double and Ravigneaux planets), even spacing (Eq. 1.27-1.28:
 (N_s + N_r)/n, stepped (N_s N_p2 + N_r N_p1)/(n gcd(N_p1, N_p2)), double (N_r - N_s)/n,
 Ravigneaux (N_ls + N_r)/n and (N_ss + N_ls)/n), neighbouring tips apart
-(2 a sin(pi/n) > 2 r_a), ring and pinion at least 16 teeth apart, parallel helical pairs
+(2 a sin(pi/n) > 2 r_a), a ring at least 19 teeth more than its pinion (KHK's internal-gear
+limits at 20 deg full depth: the ring's tip circle outside its base circle from 34 teeth, and
+no trimming for pinions of 15-70 teeth from 17-19 more; G6 of the oracle run drew 16 more, a
+23-tooth pinion in a 39-tooth ring, which jams), parallel helical pairs
 with one helix angle and opposite hands (the same hand inside a ring, seed 1.10.2).
 """
 
@@ -91,7 +94,7 @@ def chain(rnd: random.Random) -> Case:
     for i, kind in enumerate(kinds):       # a ring on one side of each internal mesh
         if kind == "internal":
             ring, pinion = (plan[i + 1][0], plan[i][-1]) if rnd.random() < 0.5 else (plan[i][-1], plan[i + 1][0])
-            ring[2], ring[1] = "ring", pinion[1] + rnd.randint(16, 60)
+            ring[2], ring[1] = "ring", pinion[1] + rnd.randint(19, 60)
     rack = rnd.choice(("start", "end")) if not helical and rnd.random() < 0.25 else None
     if rack == "start":
         plan[0].insert(0, ["g0r", rnd.randint(15, 50), "gear"])

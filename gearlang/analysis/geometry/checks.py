@@ -18,6 +18,7 @@ import sympy
 
 from gearlang.analysis.geometry import involute as inv_
 from gearlang.analysis.geometry.axes import carrier_of
+from gearlang.analysis.geometry.internal import fouling, more_ring_teeth
 from gearlang.analysis.geometry.involute import is_num, num
 from gearlang.analysis.geometry.quantities import PairGeometry
 from gearlang.analysis.geometry.reverted import required_shift_sum
@@ -259,13 +260,11 @@ def _internal(pair: PairGeometry, pinion: Gear, ring: Gear) -> Iterable[Diagnost
     a = pair.center_distance
     if a is None or not is_num(a):
         return
-    import math
     aw = num(alpha_w)
     ra1, ra2 = num(t1.tip_radius), num(t2.tip_radius)
     rb1, rb2 = num(t1.base_radius), num(t2.base_radius)
     z1, z2 = num(t1.teeth), num(t2.teeth)
     a = num(a)
-    inv = lambda v: math.tan(v) - v  # noqa: E731
     reasons: list[str] = []
     if ra2 <= rb2:
         reasons.append(f"the ring's tip circle (r = {ra2 * 1000:.4g} mm) lies inside its base circle "
@@ -285,20 +284,7 @@ def _internal(pair: PairGeometry, pinion: Gear, ring: Gear) -> Iterable[Diagnost
                        f"{1 - math.tan(aa2) / math.tan(aw):.4f} (KHK internal-gear limits)",),
                 help=f"give `{pinion.name}` at least {need} teeth, shorten the ring's addendum, or "
                      f"give `{ring.name}` a positive profile shift")
-        c1 = (ra2 ** 2 - ra1 ** 2 - a ** 2) / (2 * a * ra1)
-        c2 = (a ** 2 + ra2 ** 2 - ra1 ** 2) / (2 * a * ra2)
-        if abs(c1) <= 1 and abs(c2) <= 1:
-            theta1 = math.acos(c1) + inv(aa1) - inv(aw)
-            theta2 = math.acos(c2)
-            if theta1 * z1 / z2 + inv(aw) - inv(aa2) < theta2 - 1e-12:
-                reasons.append("trochoid interference: the planet's tips foul the ring's tips "
-                               "as they leave the mesh")
-        s1 = (1 - (math.cos(aa1) / math.cos(aa2)) ** 2) / (1 - (z1 / z2) ** 2)
-        s2 = ((math.cos(aa2) / math.cos(aa1)) ** 2 - 1) / ((z2 / z1) ** 2 - 1)
-        if 0 <= s1 <= 1 and 0 <= s2 <= 1:
-            th1, th2 = math.asin(math.sqrt(s1)), math.asin(math.sqrt(s2))
-            if th1 + inv(aa1) - inv(aw) < (z2 / z1) * (th2 + inv(aa2) - inv(aw)) - 1e-12:
-                reasons.append("trimming interference: the planet cannot be slid in radially")
+        reasons += fouling(z1, z2, ra1, ra2, aa1, aa2, a, aw)
     pair.data["internal_interference"] = reasons
     if reasons:
         diff = int(z2 - z1)
@@ -308,8 +294,8 @@ def _internal(pair: PairGeometry, pinion: Gear, ring: Gear) -> Iterable[Diagnost
             pair.mesh.span, labels=_labels((_span(pinion, "teeth"), f"{int(z1)} teeth"),
                                            (_span(ring, "teeth"), f"{int(z2)} teeth")),
             notes=tuple(reasons),
-            help=f"increase the tooth difference (at least 10-12 for 20 deg full depth), or give "
-                 f"`{ring.name}` a positive profile shift")
+            help=more_ring_teeth(ring.name, t1, t2, ra1, ra2) +
+                 f"or give `{ring.name}` a positive profile shift")
 
 
 def _contact(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
