@@ -101,3 +101,24 @@ def test_a_lossy_bevel_mesh_is_outside_the_power_flow() -> None:
     (d,) = [d for d in result.diagnostics if d.code == "no-efficiency"]
     assert (d.code, d.severity.value, d.span.line) == ("no-efficiency", "note", MESH_LINE + 1)
     assert "`a--b` has losses but its kind is not in the power flow yet" in d.message
+    # the help is about the kind, not about param values (it said "give every param a value")
+    assert "external, internal and worm meshes only" in d.help and "param" not in d.help
+
+
+def test_a_bevel_mesh_with_friction_is_told_the_kind_is_outside_the_loss_model() -> None:
+    """The pair has its geometry (a module is set): the help must not ask for one."""
+    result = analyze(PAIR.format(params="", attr="kind = bevel, shaft_angle = 90deg, friction = 0.05",
+                                 drive=""))
+    assert result.trains[0].efficiency == []
+    (d,) = [d for d in result.diagnostics if d.code == "friction-needs-geometry"]
+    assert located(d)[:3] == ("friction-needs-geometry", "warning", MESH_LINE)
+    assert "is a bevel mesh" in d.message and "module" not in d.help
+    assert "external, internal and worm meshes only" in d.help
+
+
+def test_free_tooth_counts_are_told_to_take_values() -> None:
+    text = PAIR.format(params='param Nb "teeth"', attr="efficiency = 0.98", drive="").replace(
+        "gear b (teeth = 40)", "gear b (teeth = Nb)")
+    (d,) = [d for d in analyze(text).diagnostics if d.code == "no-efficiency"]
+    assert "the tooth counts need values" in d.message
+    assert d.help == "give every tooth count's param a value, e.g. `param Ns = 30`"

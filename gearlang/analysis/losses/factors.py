@@ -116,13 +116,7 @@ def mesh_efficiencies(train: Train, pairs: Iterable[PairGeometry]
         pair = by_name.get(mesh.name)
         factor = tooth_loss_factor(pair) if pair is not None else None
         if factor is None:
-            diagnostics.append(warning(
-                "friction-needs-geometry",
-                f"`{mesh.name}` has a friction coefficient but no path of contact to turn it "
-                "into an efficiency", mesh.span,
-                label="eta = 1 - mu H_V needs the pair's module, teeth and tooth system",
-                help="give the gears a module (`module 2mm`), or the mesh its efficiency: "
-                     "`efficiency = 0.98`"))
+            diagnostics.append(_needs_geometry(mesh, pair))
             continue
         eta = sympy.Integer(1) if mu == 0 else sympy.Float(1 - float(mu) * factor, 15)
         if not 0 < eta <= 1:
@@ -148,3 +142,23 @@ def _not_a_number(mesh: str, key: str, span) -> Diagnostic:  # type: ignore[no-u
     return warning("loss-needs-value", f"the {key} of `{mesh}` is a free param: the efficiency needs its value",
                  span, help=f"give the param a value, e.g. `param mu = 0.05` with `{key} = mu`"
                  if key == "friction" else "give the param a value, e.g. `param eta = 0.98`")
+
+
+def _needs_geometry(mesh: Mesh, pair: PairGeometry | None) -> Diagnostic:
+    """Why a friction coefficient gave no efficiency: no pair geometry (a module is missing),
+    or a kind H_V is not defined for (bevel, crossed, rack: the power flow leaves them out)."""
+    if pair is not None and pair.kind not in (MeshKind.EXTERNAL, MeshKind.INTERNAL):
+        return warning(
+            "friction-needs-geometry",
+            f"`{mesh.name}` is a {pair.kind.value} mesh: its friction coefficient is not turned "
+            "into an efficiency", mesh.span,
+            label="eta = 1 - mu H_V is for parallel-axis involute pairs (ISO/TR 14179-2)",
+            help="the power flow takes external, internal and worm meshes only, so this train "
+                 "has no efficiency yet; its ratios, torques and pair geometry are reported")
+    return warning(
+        "friction-needs-geometry",
+        f"`{mesh.name}` has a friction coefficient but no path of contact to turn it "
+        "into an efficiency", mesh.span,
+        label="eta = 1 - mu H_V needs the pair's module, teeth and tooth system",
+        help="give the gears a module (`module 2mm`), or the mesh its efficiency: "
+             "`efficiency = 0.98`")

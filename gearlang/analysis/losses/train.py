@@ -140,8 +140,20 @@ def _skipped(setting: tuple, why: str, block: Analysis) -> Diagnostic:  # type: 
     source, sink, held = setting[0], setting[1], setting[2]
     held_text = f" with {', '.join(f'`{h}`' for h in held)} held" if held else ""
     return note("no-efficiency", f"no efficiency for `{source}` -> `{sink}`{held_text}: {why}",
-                block.span, help="give every param a value, e.g. `param Ns = 30`, and one input "
-                "and one output per block, e.g. `input sun`")
+                block.span, help=_remedy(why))
+
+
+def _remedy(why: str) -> str:
+    """The help for each reason `efficiency` gives (a lossy bevel needs no param value)."""
+    if why.startswith("the tooth counts"):
+        return "give every tooth count's param a value, e.g. `param Ns = 30`"
+    if "not in the power flow" in why:
+        return ("the power flow takes external, internal and worm meshes only (not bevel, "
+                "crossed, rack or noncircular ones): its ratios and torques are reported without losses")
+    if why.startswith("the drive's"):
+        return "give the drive numbers, e.g. `drive sun = 1500rpm, 20N*m`, or leave it out for per-unit figures"
+    return ("one input and one output per block, geared to each other, e.g. `input sun` and "
+            "`output arm`")
 
 
 def _locked(result: Efficiency, block: Analysis) -> Diagnostic:
