@@ -64,6 +64,8 @@ def test_each_objective_keeps_its_own_measures_and_unit() -> None:
     ("minimize no_undercut(sun)", "objective-not-a-number", "no_undercut(sun)", "is a check"),
     ("minimize foo(sun)", "unknown-function", "foo", "no function named `foo`"),
     ("minimize arm", "objective-not-a-number", "arm", "`arm` is a body, not a number"),
+    # a gear has no members: it said "`sun.x` is a gear" with help `minimize teeth(sun.x)`
+    ("minimize sun.x", "not-an-instance", "sun", "`sun` is a gear, it has no members"),
     ("keep nope\n    minimize Ns", "unknown-name", "nope", "no parameter named `nope`"),
     ("keep 2.5\n    minimize Ns", "bad-value", "2.5", "whole number of designs"),
 ])
@@ -73,6 +75,14 @@ def test_a_bad_item_is_one_located_error(items: str, code: str, token: str, mess
     column = text.splitlines()[LINE - 1].index(token) + 1
     assert [(d.code, d.span.line, d.span.column, d.span.text) for d in errors] == [(code, LINE, column, token)]
     assert message in errors[0].message and errors[0].help
+
+
+@pytest.mark.parametrize("objective, fix", [("arm", "minimize speed(arm)"), ("sun", "minimize teeth(sun)")])
+def test_the_help_of_a_member_objective_is_a_measure_that_compiles(objective: str, fix: str) -> None:
+    (d,) = [d for d in compile_text(SPEC.replace("ITEMS", f"minimize {objective}")).diagnostics
+            if d.severity.value == "error"]
+    assert d.help == f"optimise a measure of it, e.g. `{fix}`"
+    assert not [d for d in compile_text(SPEC.replace("ITEMS", fix)).diagnostics if d.severity.value == "error"]
 
 
 def test_keep_twice_points_at_the_second() -> None:

@@ -59,10 +59,16 @@ class ObjectiveEvaluator(Evaluator):
                 return self._not_a_number(node.span, f"`{text}` is a check (it holds or not)",
                                           f"search among the designs that pass it: `require {text}`")
             member = self.ctx.members.get(node.ref.parts[0].text)
-            if member is not None or len(node.ref.parts) > 1:
-                what = f"a {member.kind}" if member is not None else "a member"
-                return self._not_a_number(node.span, f"`{text}` is {what}, not a number",
-                                          f"optimise a measure of it, e.g. `minimize teeth({text})`")
+            if len(node.ref.parts) > 1:
+                # `sun.x` of a gear, or an unknown port: resolve says which (not-an-instance, ...)
+                member = self.ctx.resolve(node.ref, ("ground", "body", "gear", "shift", "state", "instance"))
+                if member is None:
+                    return poison(node.span)
+            if member is not None:
+                measure = f"teeth({text})" if member.kind == "gear" else f"speed({text})" \
+                    if member.kind == "body" else "mobility"
+                return self._not_a_number(node.span, f"`{text}` is a {member.kind}, not a number",
+                                          f"optimise a measure of it, e.g. `minimize {measure}`")
         value = super()._NameExpr(node, depth)
         if value.ok and value.kind == "list":
             return self._not_a_number(node.span, f"`{text}` is a list",
