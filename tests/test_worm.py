@@ -230,3 +230,16 @@ def test_a_worm_mesh_takes_no_transmission_function() -> None:
 
 def test_shaft_angle_of_90_degrees_is_accepted() -> None:
     assert "worm-shaft-angle" not in codes(run(attrs="kind = worm, shaft_angle = 90deg"))
+
+
+def test_the_mechanism_table_names_the_worm_and_its_starts() -> None:
+    """The worm's body was listed as a `gear` with `2` teeth: its teeth are its starts z1."""
+    from gearlang.report.assemble import derivations, merge, renderer
+    document = merge(derivations(run(), "t.gear"), "t")
+    text = renderer("text")(document)
+    rows: dict[str, list[str]] = {}   # the body table comes before the mesh table
+    for line in text.splitlines():
+        if line.strip().startswith("| `"):
+            rows.setdefault(line.split("|")[1].strip(), [c.strip() for c in line.split("|")[2:5]])
+    assert rows["`w`"] == ["worm", "2 starts", "1"]
+    assert rows["`wheel`"] == ["gear", "40", "1"]

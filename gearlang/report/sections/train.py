@@ -14,6 +14,7 @@ import sympy
 
 from gearlang.analysis.result import (Ratio, Relation, TrainAnalysis, speed_symbol, symbol_name,
                                       torque_symbol)
+from gearlang.model import GearKind
 from gearlang.report.derivation import Section
 from gearlang.report.printing import as_expr, numeric
 
@@ -58,6 +59,8 @@ def teeth_text(ta: TrainAnalysis, body: str) -> str:
     for gear_name in model_body.gears:
         gear = ta.train.gears.get(gear_name)
         teeth = "-" if gear is None or gear.teeth is None else _teeth(ta, gear.teeth)
+        if gear is not None and gear.kind is GearKind.WORM and teeth != "-":
+            teeth += " starts"   # a worm's `teeth` are its threads z1 (Eq. 1.1)
         parts.append(f"{gear_name}: {teeth}" if gear_name != model_body.name or
                      len(model_body.gears) > 1 else teeth)
     return ", ".join(parts) if parts else "-"
@@ -103,7 +106,8 @@ def graph_section(ta: TrainAnalysis) -> Section:
     for body in sorted(train.bodies.values(), key=lambda b: (b.name != train.ground, b.name)):
         joint = joint_of.get(body.name)
         mount = f"{joint.kind.value} -> {code(joint.base)}" if joint else "-"
-        rows.append((code(body.name), body.kind.value, teeth_text(ta, body.name),
+        worm = any(g in train.gears and train.gears[g].kind is GearKind.WORM for g in body.gears)
+        rows.append((code(body.name), "worm" if worm else body.kind.value, teeth_text(ta, body.name),
                      body.count, mount))
     section.table(("body", "kind", "teeth", "count", "joint"), rows)
     carriers = {re.sub(r"\[\d+\]", "", r.source): r.carrier for r in ta.relations}
