@@ -231,3 +231,25 @@ def test_a_value_given_to_a_measure_by_position_is_an_error(measure: str, column
             "    revolute a, b -> frame\n    mesh a -- b\n    require " + measure + " == 30\n}\n")
     found = [d for d in compile_text(text).diagnostics if d.severity.value == "error"]
     assert [(d.code, d.span.line, d.span.column) for d in found] == [("wrong-arguments", 8, column)]
+
+
+# a -- b with 20 and 40 teeth, one external mesh: g = w_b / w_a = -20/40 = -1/2 and the
+# reduction i = 1/g = -2 (Eq. 1.1, worked here): the help names the slip and its fix
+@pytest.mark.parametrize("req, fix, says", [
+    ("require ratio(a -> b) == -2", "require reduction(a -> b) == -2", "the bound fits the reduction"),
+    ("require g(a -> b) <= -1.5", "require reduction(a -> b) <= -1.5", "the bound fits the reduction"),
+    ("require reduction(a -> b) == -1/2 +- 1%", "require ratio(a -> b) == -1/2 +- 1%",
+     "the bound fits the speed ratio"),
+    ("require ratio(a -> b) == 1/2", None, "only the sign differs"),
+    ("require ratio(a -> b) == 2", None, "with the other sign"),
+    ("require ratio(a -> b) == 3", None, "change the spec, or the bound if it was wrong"),
+])
+def test_a_failed_ratio_says_when_the_bound_fits_the_reduction_or_the_other_sign(
+        req: str, fix: str | None, says: str) -> None:
+    _, diagnostics = run(req)
+    (d,) = [d for d in diagnostics if d.code == "requirement-failed"]
+    assert says in d.help
+    if fix is not None:
+        assert f"write `{fix.removeprefix('require ')}`" in d.help
+        _, after = run(fix)
+        assert not [d for d in after if d.severity.value == "error"], after

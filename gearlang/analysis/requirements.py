@@ -1,13 +1,12 @@
 """`require` statements: measure, compare, report (the spec's own acceptance tests).
 
 A comparison reads a measure from the analysis (g, i, mobility, contact ratio, centre
-distance, speed, torque, power) or takes a plain expression, and compares it exactly with
-the bound: `==` and `!=` within `+- tol` (absolute; `+- tol%` is tol/100 of |bound|), `<`/`<=` allowing `+tol` above the
-bound, `>`/`>=` allowing `tol` below. A named check reads the constraint room's results
-(`planets_evenly_spaced` -> `planet-spacing`, ...) or the pair geometry (`no_undercut`).
-Failures are `requirement-failed` errors; what cannot be decided (free params) is a
-`requirement-undecided` warning; a measure whose analysis is missing is
-`requirement-unavailable`.
+distance, speed, torque, power) or a plain expression, and compares it exactly with the
+bound: `==`/`!=` within `+- tol` (`+- tol%` is tol/100 of |bound|), `<`/`<=` allowing `tol`
+above, `>`/`>=` `tol` below. A named check reads the constraint room's results or the pair
+geometry (`no_undercut`). Failures are `requirement-failed` errors (requirement_hints.py
+names a ratio/reduction or sign slip); what cannot be decided (free params) is a
+`requirement-undecided` warning; a missing analysis is `requirement-unavailable`.
 """
 
 from __future__ import annotations
@@ -19,6 +18,7 @@ from typing import Any, Callable
 
 import sympy
 
+from gearlang.analysis.requirement_hints import failed_help
 from gearlang.analysis.result import KinematicsError
 from gearlang.diagnostics import Diagnostic, Label, did_you_mean, error, warning
 from gearlang.model import CHECK_NAMES, MEASURE_NAMES, Measure, Requirement, Train
@@ -376,9 +376,9 @@ def _compare(requirement: Requirement, train: Train, analysis: Any) -> tuple[Req
     result = RequirementResult(text, "compare", left, right, op, tolerance, satisfied, detail,
                                requirement.span, unit)
     if satisfied is False:
+        hint = failed_help(text, requirement.left, left, right, op, tolerance, _holds)
         return result, [error("requirement-failed", f"requirement `{text}` does not hold",
-                              requirement.span, label=f"measured {_number(left)}",
-                              notes=(detail,), help="change the spec, or the bound if it was wrong")]
+                              requirement.span, label=f"measured {_number(left)}", notes=(detail,), help=hint)]
     if satisfied is None:
         free = sorted(str(s) for s in (as_expr(left) - as_expr(right)).free_symbols)
         return result, [warning("requirement-undecided",
