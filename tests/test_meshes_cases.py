@@ -42,6 +42,10 @@ def errors(text: str):
     (dict(setting="friction -0.1"), "negative-friction", "-0.1", "write the mean coefficient mu, e.g. `friction 0.05`"),
     (dict(setting="friction 2mm"), "unit-mismatch", "2mm", "write it like `friction 0.05`"),
     (dict(mesh="g(v) = 2mm"), "unit-mismatch", "2mm", "write it like `g(v) = 1 + 0.3*cos(v)`"),
+    # a bare number gets its own value back with the unit (the help said `... = 0.1mm`)
+    (dict(mesh="(center_distance = 61)"), "unit-mismatch", "61", "write it like `center_distance = 61mm`"),
+    (dict(mesh="(backlash = 0.25)"), "unit-mismatch", "0.25", "write it like `backlash = 0.25mm`"),
+    (dict(mesh="(center_distance = 3*20)"), "unit-mismatch", "3*20", "write it like `center_distance = 0.1mm`"),
     (dict(analyze="drive nosuch = 100rpm"), "unknown-name", "nosuch", None),
 ])
 def test_a_bad_mesh_or_block_item_is_one_located_error(where: dict, code: str, token: str,

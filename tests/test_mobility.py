@@ -200,3 +200,14 @@ def test_simpson_counts_its_three_member_join_as_two_pairs():
     mob, _ = _mobility(modelkit.simpson())
     assert (mob.links, mob.pairs, mob.freedoms) == (14, 27, 37)
     assert (mob.grubler, mob.effective, mob.redundant_constraints) == (-5, 3, 8)
+
+
+def test_a_train_with_nothing_free_to_move_says_so_not_that_meshes_lock() -> None:
+    """No mesh at all: the message blamed "its meshes". One member joined to the ground, or
+    none: Grübler gives 3(n - 1) - 2 j1 = 0 for n = 1 (Eq. 1.2), nothing moves."""
+    from gearlang.analysis.api import analyze
+    for body, name in (("", "NAME"), ("    gear a (teeth = 20)\n    join a, frame\n", "a")):
+        result = analyze(f"train t {{\n    ground frame\n{body}}}\n")
+        (d,) = [d for d in result.diagnostics if d.code == "over-constrained"]
+        assert d.message == "train `t` cannot move: no member turns or slides relative to `frame`"
+        assert d.help.endswith(f"`revolute {name} -> frame`")

@@ -6,7 +6,7 @@ file can never run code (no eval, sympify or parse_expr anywhere).
 
 from __future__ import annotations
 
-from gearlang.limits import current
+import re
 from dataclasses import dataclass
 from typing import Callable
 
@@ -14,6 +14,7 @@ import sympy
 
 from gearlang import units
 from gearlang.diagnostics import Diagnostics, did_you_mean, error
+from gearlang.limits import current
 from gearlang.source import Span
 from gearlang.syntax import ast
 
@@ -262,6 +263,10 @@ def expect_kind(value: Value, kinds: tuple[str, ...], what: str, diagnostics: Di
         return False
     if value.kind in kinds:
         return True
+    written = value.span.text.strip()
+    if value.kind == "count" and re.fullmatch(r"\d+(\.\d+)?", written):
+        # the user's own number with the unit the example shows: `center_distance = 61mm`
+        example = re.sub(r"\d+(\.\d+)?(?=[A-Za-z]+$)", written, example)
     diagnostics.add(error(
         "unit-mismatch", f"{what} needs {' or '.join(kind_word(k) for k in kinds)}, "
         f"found {kind_word(value.kind)}", value.span, label=f"this is {kind_word(value.kind)}",

@@ -109,7 +109,13 @@ def mobility(graph: MechanismGraph, closure: Closure) -> tuple[Mobility, list[dg
                 "is analysed; identical planets add only redundant constraints")
         notes.append(text)
         diags.append(dg.note("symbolic-planet-count", text, train.bodies[name].span))
-    if effective == 0:
+    if effective == 0 and not train.meshes:
+        member = next((b for b in train.bodies if b != train.ground), "NAME")
+        diags.append(dg.error(
+            "over-constrained", f"train `{train.name}` cannot move: no member turns or slides "
+            f"relative to `{train.ground}`", train.span,
+            help=f"give a member a joint that lets it move, e.g. `revolute {member} -> {train.ground}`"))
+    elif effective == 0:
         labels = [dg.Label(closure.relations[e].span, "this mesh closes a circuit that locks")
                   for e in sol.eliminating[:3]]
         diags.append(dg.error(
