@@ -275,6 +275,9 @@ def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
         end = start + 1
         found = f"`{source.text[start:end]}`" if start < len(source.text) else "end of file"
     span = source.span(start, end)
+    at_end = isinstance(exc, UnexpectedEOF) or (isinstance(exc, UnexpectedToken) and exc.token.type == "$END")
+    if code is None and at_end:   # whatever was being written, the file ended inside a block
+        code = {"{": "missing-closing-brace", "(": "missing-closing-parenthesis"}.get(_unclosed(source.text) or "")
     if isinstance(exc, UnexpectedCharacters) and code is None:
         char = source.text[start:start + 1]
         return error("unexpected-character", f"unexpected character `{char}`", span,
@@ -289,6 +292,28 @@ def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
     more = "" if len(expected) <= 8 else f" (and {len(expected) - 8} more)"
     return error("syntax-error", f"unexpected {found}", span, label="unexpected here",
                  help=f"expected one of: {shown}{more}" if shown else None)
+
+
+def _unclosed(text: str) -> str | None:
+    """The innermost bracket left open at the end of the text, past `//` comments and strings."""
+    stack: list[str] = []
+    pairs = {"}": "{", ")": "(", "]": "["}
+    i = 0
+    while i < len(text):
+        c = text[i]
+        if text.startswith("//", i):
+            i = text.find("\n", i)
+            if i < 0:
+                break
+        elif c == '"':
+            close = text.find('"', i + 1)
+            i = len(text) if close < 0 else close
+        elif c in "{([":
+            stack.append(c)
+        elif c in pairs and stack and stack[-1] == pairs[c]:
+            stack.pop()
+        i += 1
+    return stack[-1] if stack else None
 
 
 def _pretty_terminal(name: str) -> str:
