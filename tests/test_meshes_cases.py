@@ -84,3 +84,35 @@ def test_a_second_speed_in_a_drive_is_an_error(values: str, second: str) -> None
     """It was dropped with the whole drive and no diagnostic: the report then had no torques."""
     found = errors(text_of(analyze=f"drive a = {values}"))
     assert [(d.code, d.span.line, d.span.text) for d in found] == [("drive-value-twice", 10, second)]
+
+
+PLANETARY = """
+train t {
+    module 2mm
+    ground frame
+    gear sun (teeth = 30)
+    carrier arm
+    gear planet (teeth = 21) x 3
+    ring annulus (teeth = 72)
+    JOINTS
+    mesh sun -- planet
+    mesh planet -- annulus
+}
+"""
+
+
+@pytest.mark.parametrize("joints, help_line", [
+    # the planet has no joint: name it, and both places it may turn (the help said `revolute a, b -> frame`)
+    ("revolute sun, arm, annulus -> frame",
+     "give `planet` a joint: `revolute planet -> frame` on a fixed axis, or `revolute planet -> arm` "
+     "for a planet of `arm`"),
+    # `ground` is the keyword; this train's ground is `frame` (the help said `carrier ground`)
+    ("revolute sun, arm, annulus -> ground\n    revolute planet -> arm",
+     "this train's ground is named `frame` (`ground frame`): write `frame`"),
+])
+def test_a_missing_or_misnamed_joint_gets_a_help_with_the_trains_own_names(joints: str, help_line: str) -> None:
+    text = PLANETARY.replace("JOINTS", joints)
+    assert errors(text)[0].help == help_line
+    fixed = text.replace("revolute sun, arm, annulus -> frame", "revolute sun, arm, annulus -> frame\n    "
+                         "revolute planet -> arm").replace("-> ground", "-> frame")
+    assert not errors(fixed)

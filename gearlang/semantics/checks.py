@@ -134,13 +134,28 @@ def _meshes(train: m.Train, labelled: _Labelled) -> None:
         if mesh.transmission is None:
             _same(train, mesh, a, b, "module", a.module, b.module, diagnostics)
             _same(train, mesh, a, b, "pressure_angle", a.pressure_angle, b.pressure_angle, diagnostics)
-        if component[a.body] != component[b.body]:
+        # without a `ground` line (missing-ground) elaborate puts a placeholder ground at the
+        # train's name, and every mesh would follow with this error too
+        if component[a.body] != component[b.body] and train.bodies[train.ground].span != train.span:
             diagnostics.add(error(
                 "mesh-without-carrier", f"`{mesh.a}` and `{mesh.b}` mesh but share no carrier or ground",
                 mesh.span, labels=(Label(train.bodies[a.body].span, "no joint links this body"),
                                    Label(train.bodies[b.body].span, "... to this one")),
-                help="joint both axes to a common body: `revolute a, b -> frame` "
-                     "(or the planet to its carrier)"))
+                help=_joint_help(train, a.body, b.body)))
+
+
+def _joint_help(train: m.Train, body_a: str, body_b: str) -> str:
+    """The joint to write, with the mesh's own names: a body with no joint at all turns on
+    the ground or, a planet, on a carrier; two jointed bodies share the ground."""
+    jointed = {j.body for j in train.joints}
+    carriers = [b.name for b in train.bodies.values() if b.kind is m.BodyKind.CARRIER]
+    loose = [b for b in (body_a, body_b) if b not in jointed]
+    if len(loose) == 1:
+        fixed = f"give `{loose[0]}` a joint: `revolute {loose[0]} -> {train.ground}` on a fixed axis"
+        return fixed + (f", or `revolute {loose[0]} -> {carriers[0]}` for a planet of `{carriers[0]}`"
+                        if carriers and loose[0] not in carriers else "")
+    return (f"joint both axes to a common body: `revolute {body_a}, {body_b} -> {train.ground}` "
+            "(or the planet to its carrier)")
 
 
 def _unconnected(train: m.Train, labelled: _Labelled) -> None:

@@ -141,6 +141,9 @@ class Context:
             if len(want) == 1 else "body or gear"
         code = "unknown-shift-element" if want == ("shift",) else (
             "unknown-state" if want == ("state",) else "unknown-name")
+        grounds = [n for n, member in ctx.members.items() if member.kind == "ground"]
+        if part.text == "ground" and grounds and "ground" in want:   # the keyword, not its name
+            hint = f"this train's ground is named `{grounds[0]}` (`ground {grounds[0]}`): write `{grounds[0]}`"
         self.diagnostics.add(error(
             code, f"no {what} named `{part.text}`{where}", part.span, label="not declared",
             help=did_you_mean(part.text, candidates) or hint
