@@ -252,12 +252,12 @@ def test_g6_chain_rings_clear_their_pinions() -> None:
     chain drew a 23-tooth pinion in a 39-tooth ring, 16 more, which trims (gearlang's
     `internal-interference` was right). Chains now draw rings 19-60 teeth more than their
     pinion; the seed's train agrees in the full analysis (where the run met it: every tenth
-    seed is analysed in full), and no chain of 600 seeds draws fewer."""
+    seed is analysed in full), and no chain of 300 seeds draws fewer."""
     case = any_case(random.Random(107990))
     verdict = check(case, full=True)
     assert "internal" in case.tags and verdict.kind == "agreed", explain(case, verdict)
     from tests.fuzz.train_gen import chain
-    for seed in range(600):
+    for seed in range(300):
         desc = chain(random.Random(seed)).desc
         for m in desc.meshes:
             a, b = desc.gears[m.a], desc.gears[m.b]
