@@ -305,15 +305,17 @@ def test_cad_progress_starts_before_the_slow_imports(tmp_path: Path) -> None:
 
     spec = tmp_path / "pair.gear"
     spec.write_text(PAIR, encoding="utf-8")
-    code = ("import sys\nfrom gearlang.commands import cad\nfirst = []\n"
+    # the process stops at the first progress step (exit 3): what it shows, and which slow
+    # modules were loaded by then, is all this test reads; the build after it is the other
+    # cad tests' (tests/test_cad_assembly.py runs the command whole)
+    code = ("import os, sys\nfrom gearlang.commands import cad\n"
             "class Seen(cad.Progress):\n"
             "    def __call__(self, message, advance=1):\n"
-            "        if not first:\n"
-            "            first.append((message, 'sympy' in sys.modules, 'build123d' in sys.modules))\n"
-            "        super().__call__(message, advance)\n"
+            "        print([(message, 'sympy' in sys.modules, 'build123d' in sys.modules)], flush=True)\n"
+            "        os._exit(3)\n"
             "cad.Progress = Seen\nfrom gearlang.cli import main\n"
-            f"status = main(['cad', {str(spec)!r}, '--format', 'json'])\nprint(first)\nsys.exit(status)\n")
+            f"status = main(['cad', {str(spec)!r}, '--format', 'json'])\nsys.exit(status)\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
                           cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(ROOT)})
-    assert done.returncode == 0, done.stderr
+    assert done.returncode == 3, done.stderr
     assert done.stdout.strip().splitlines()[-1] == "[('loading build123d', False, False)]"
