@@ -111,7 +111,13 @@ def test_mypy_strict_sees_the_real_classes(tmp_path: Path) -> None:
                            capture_output=True, text=True, cwd=tmp_path, env=env)
     if not where.stdout.strip().startswith(str(ROOT)):
         env["MYPYPATH"] = str(ROOT)     # the installed gearlang is another tree: check this one
-    run = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--follow-imports=silent",
+    # gearlang is followed (silently: only the script's own errors count); the packages it
+    # imports are not (their types are Any to mypy), nor numpy's stubs: following them all,
+    # IPython, numpy, matplotlib, rich and 600 modules more, was 80 % of the run
+    config = tmp_path / "mypy.ini"
+    config.write_text("[mypy]\nfollow_imports = skip\n\n[mypy-gearlang.*]\nfollow_imports = silent\n\n"
+                      "[mypy-numpy.*]\nfollow_imports_for_stubs = True\n", encoding="utf-8")
+    run = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--config-file", str(config),
                           "--cache-dir", str(tmp_path / "cache"), str(script)],
                          capture_output=True, text=True, cwd=ROOT, env=env, timeout=600)
     assert run.returncode == 0, run.stdout + run.stderr
