@@ -71,8 +71,14 @@ class _Values:
         return Fraction(int(value.p), int(value.q))
 
 
-def check(case: Case, full: bool = False, seconds: float = CASE_SECONDS * 4) -> Verdict:
-    """Compile and analyse `case` under a deadline, then compare with the oracle."""
+def check(case: Case, full: bool = False, seconds: float = CASE_SECONDS * 4,
+          lean: bool = False) -> Verdict:
+    """Compile and analyse `case` under a deadline, then compare with the oracle.
+
+    `lean` (kinematics only): without the parts of the analysis no comparison reads, the
+    torque relations and the instant centres (`analyze_train(report=False)`, 45 % of a
+    train's CPU), the speed table then asked of the solver; whether those parts crash is
+    the callers' every-k-th full train's to find."""
     from gearlang.analysis.api import analyze_model, analyze_train
     from gearlang.frontend import compile_text
 
@@ -89,7 +95,9 @@ def check(case: Case, full: bool = False, seconds: float = CASE_SECONDS * 4) -> 
                 result = analyze_model(compilation.model)
                 ta, diagnostics = result.trains[0], result.diagnostics
             else:
-                ta = analyze_train(train)
+                ta = analyze_train(train, report=not lean)
+                if lean and ta.mobility.effective == 2 and ta.solver is not None:
+                    ta.speed_table = ta.solver.speed_table()
                 diagnostics = ta.diagnostics
             answers = _ask(ta, desc)
     except CaseTimeout as exc:

@@ -7,20 +7,21 @@ and states, profile shift and helix, free tooth-count params) are analysed by ge
 every answer is compared exactly with tests/fuzz/oracle.py, which knows only each train's
 own description (Willis per mesh, Eq. 1.17-1.23; Grübler, Eq. 1.2; torque balance,
 Eq. 1.24-1.32; Tredgold's bevel contact ratio). A disagreement, a wrong
-over-/under-constrained verdict, an unexpected error or a crash fails the test. The draws
-are derandomized (the `gate` profile); HYPOTHESIS_PROFILE=explore gives fresh ones and
-GEARLANG_FUZZ_EXAMPLES=N scales both fuzz tests, `benchmarks/fuzz.py --oracle` runs 10,000.
+over-/under-constrained verdict, an unexpected error or a crash fails the test. Train i
+is `any_case(random.Random(i))`, as in `benchmarks/fuzz.py --oracle` (which runs 10,000):
+seeds 0-474 and 1,000,000-1,000,024 in the gate, the same every run, in parametrised chunks
+that the xdist workers share; HYPOTHESIS_PROFILE=explore starts at a fresh seed and
+GEARLANG_FUZZ_EXAMPLES=N scales both tests.
 """
 
 from __future__ import annotations
 
+import os
 import random
 from fractions import Fraction
 
 import pytest
 import sympy
-from hypothesis import Phase, given, settings
-from hypothesis import strategies as st
 
 from tests.fuzz import oracle, oracle_loads
 from tests.fuzz.harness import examples
@@ -29,12 +30,19 @@ from tests.fuzz.train_sets import any_case
 from tests.fuzz.trains import EXTERNAL, INTERNAL, Block, Builder, Case, simple_planetary, simpson
 
 
-def oracle_settings(ci: int) -> settings:
-    """The fuzz profile (no wall-clock deadline: check() has its own CPU budget), without
-    shrinking: a failing case prints its whole spec, and shrinking a random train through
-    the analysis takes minutes."""
-    return settings(settings.get_profile("gearlang-fuzz"), max_examples=examples(ci),
-                    phases=(Phase.explicit, Phase.reuse, Phase.generate))
+TRAINS, FULL_TRAINS = examples(475), examples(25)
+"""How many trains each differential test checks: 475 + 25, at least 500 (issue 13)."""
+CHUNKS, FULL_CHUNKS = 10, 3
+"""Each test's trains in as many parametrised chunks, so the xdist workers share them."""
+REPORT_EVERY = 5
+"""One kinematics train in REPORT_EVERY is analysed whole (the torque relations and the
+instant centres too, which no comparison reads: that they do not crash); the others lean."""
+FIRST = 0 if os.environ.get("HYPOTHESIS_PROFILE", "gate") != "explore" else random.SystemRandom().randrange(10**9)
+"""The first train's seed: 0 in the gate (the same trains every run), fresh under
+HYPOTHESIS_PROFILE=explore. Train `i` is `any_case(random.Random(FIRST + i))`, as in
+benchmarks/fuzz.py --oracle, so a failing seed S reruns there with `--seed S --cases 1`."""
+FULL_FIRST = FIRST + 1_000_000
+"""The full analysis's trains: seeds of their own, not the kinematics test's."""
 
 
 def explain(case: Case, verdict: Verdict) -> str:
@@ -42,22 +50,43 @@ def explain(case: Case, verdict: Verdict) -> str:
             + "\n".join(verdict.problems[:12]) + f"\n--- spec ---\n{case.text}")
 
 
-@oracle_settings(ci=475)
-@given(st.randoms(use_true_random=False))
-def test_kinematics_agree_with_the_oracle(rnd: random.Random) -> None:
+def _agree(seeds: range, full: bool) -> None:
+    """Check the trains of `seeds`; fail with every one that disagreed, not the first only."""
+    failed = []
+    for seed in seeds:
+        case = any_case(random.Random(seed))
+        verdict = check(case, full=full, lean=not full and seed % REPORT_EVERY != 0)
+        if not verdict.ok:
+            failed.append(f"seed {seed}: {explain(case, verdict)}")
+    assert len(seeds) > 0
+    assert not failed, f"{len(failed)} of {len(seeds)} trains:\n" + "\n\n".join(failed)
+
+
+def seeds(chunk: int, full: bool = False) -> range:
+    """The seeds of one chunk: every CHUNKS-th train, so each chunk draws every family."""
+    first, count, step = (FULL_FIRST, FULL_TRAINS, FULL_CHUNKS) if full else (FIRST, TRAINS, CHUNKS)
+    return range(first + chunk, first + count, step)
+
+
+@pytest.mark.parametrize("chunk", range(CHUNKS))
+def test_kinematics_agree_with_the_oracle(chunk: int) -> None:
     """Mobility, Grübler, every ratio and verdict, speeds, states, speed tables, drives."""
-    case = any_case(rnd)
-    verdict = check(case)
-    assert verdict.ok, explain(case, verdict)
+    _agree(seeds(chunk), full=False)
 
 
-@oracle_settings(ci=25)
-@given(st.randoms(use_true_random=False))
-def test_full_analysis_agrees_with_the_oracle(rnd: random.Random) -> None:
+@pytest.mark.parametrize("chunk", range(FULL_CHUNKS))
+def test_full_analysis_agrees_with_the_oracle(chunk: int) -> None:
     """Besides the kinematics: requirements, signed mesh powers, bevel contact ratios."""
-    case = any_case(rnd)
-    verdict = check(case, full=True)
-    assert verdict.ok, explain(case, verdict)
+    _agree(seeds(chunk, full=True), full=True)
+
+
+def test_the_chunks_check_every_train_once() -> None:
+    """The chunks partition the seeds: 475 + 25 trains in the gate, none twice, none left out."""
+    for first, count, chunks, full in ((FIRST, TRAINS, CHUNKS, False), (FULL_FIRST, FULL_TRAINS, FULL_CHUNKS, True)):
+        drawn = sorted(s for c in range(chunks) for s in seeds(c, full))
+        assert drawn == list(range(first, first + count))
+    if "GEARLANG_FUZZ_EXAMPLES" not in os.environ:
+        assert (TRAINS, FULL_TRAINS) == (475, 25)
 
 
 # ---------------------------------------------------------------- fixed cases
