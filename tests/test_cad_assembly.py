@@ -217,11 +217,13 @@ def test_cli_reports_cad_errors_without_traceback(tmp_path):
 
 # ------------------------------------------------------------------ export
 
-def test_step_is_a_named_coloured_assembly(tmp_path):
+def test_step_is_a_named_coloured_assembly(tmp_path, capsys):
+    """`gearlang cad -o x.step`, run in this process (what the file holds is this test's
+    point; the real process's exit codes are test_cli_reports_cad_errors_without_traceback's)."""
+    from gearlang.cli import main
+
     out = tmp_path / "planetary.step"
-    result = subprocess.run([sys.executable, "-m", "gearlang.cli", "cad", str(PLANETARY), "-o",
-                             str(out), "--at", "10deg"], capture_output=True, text=True, cwd=ROOT)
-    assert result.returncode == 0, result.stderr
+    assert main(["cad", str(PLANETARY), "-o", str(out), "--at", "10deg"]) == 0, capsys.readouterr().err
     text = out.read_text(errors="replace")
     for name in ("sun", "planet[1]", "planet[3]", "annulus", "arm"):
         assert f"'{name}'" in text
