@@ -49,6 +49,7 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 LONGEST_FIRST = (
     "tests/fuzz/test_fuzz_oracle.py",   # 475 + 25 trains in 13 chunks of 2-8 s, 55 s of one core
+    "tests/test_cad_codegen.py",        # one xdist group (its driver fixture): about 60 s
     "tests/test_packaging.py", "tests/fuzz/test_fuzz_mutations.py", "tests/test_cad_noncircular.py",
     "tests/test_determinism.py", "tests/test_notebook.py", "tests/test_cad_refusals.py",
     "tests/test_cad_assembly.py", "tests/test_cad_bevel.py", "tests/fuzz/test_fuzz_generated.py",
