@@ -270,7 +270,7 @@ def test_cad_progress_counts_every_unit_and_the_summary_the_true_total(
     assert _run(["cad", str(spec), "-o", str(out), "--check", "--format", "json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     first = next(entry for entry in seen if entry[0])
-    assert first == ("loading build123d", 0, 4 + 1)                  # shown before the slow import
+    assert first == ("compiling", 0, 4 + 1)                          # shown before the slow imports
     # 4 stages + 2 gear solids + 2 solids checked + 1 mesh x 3 angles + the write
     assert seen[-1][1:] == (4 + 2 + 2 + 3 + 1, 4 + 2 + 2 + 3 + 1)
     assert all(done <= total for _, done, total in seen)
@@ -318,4 +318,22 @@ def test_cad_progress_starts_before_the_slow_imports(tmp_path: Path) -> None:
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
                           cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert done.returncode == 3, done.stderr
-    assert done.stdout.strip().splitlines()[-1] == "[('loading build123d', False, False)]"
+    assert done.stdout.strip().splitlines()[-1] == "[('compiling', False, False)]"
+
+
+@pytest.mark.cad
+def test_cad_of_a_spec_with_errors_reports_them_without_loading_build123d(tmp_path: Path) -> None:
+    """The spec is compiled first: its errors come before build123d's seconds of import."""
+    import os
+    import subprocess
+    import sys
+
+    spec = tmp_path / "bad.gear"
+    spec.write_text(PAIR.replace("teeth = 20", "teeth = 20.5"), encoding="utf-8")
+    code = ("import sys\nfrom gearlang.cli import main\nstatus = main(['cad', 'bad.gear'])\n"
+            "print('build123d' in sys.modules, 'OCP' in sys.modules)\nsys.exit(status)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                          cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert done.returncode == 1, done.stderr
+    assert "error[teeth-not-integer]" in done.stderr and "Traceback" not in done.stderr
+    assert done.stdout.strip() == "False False"

@@ -122,3 +122,11 @@ def test_free_tooth_counts_are_told_to_take_values() -> None:
     (d,) = [d for d in analyze(text).diagnostics if d.code == "no-efficiency"]
     assert "the tooth counts need values" in d.message
     assert d.help == "give every tooth count's param a value, e.g. `param Ns = 30`"
+
+
+def test_a_pair_without_a_module_is_asked_for_one() -> None:
+    """No module: no path of contact, so no H_V; the help asks for the module (or eta)."""
+    text = PAIR.format(params="", attr="friction = 0.05", drive="").replace("    module 2mm\n", "")
+    (d,) = [d for d in analyze(text).diagnostics if d.code == "friction-needs-geometry"]
+    assert located(d)[:3] == ("friction-needs-geometry", "warning", MESH_LINE - 1)
+    assert "no path of contact" in d.message and "`module 2mm`" in d.help

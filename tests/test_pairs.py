@@ -395,6 +395,18 @@ def test_internal_interference_help_names_the_fewest_ring_teeth_that_clear(z1, z
     assert interferes(need - 1) or need - 1 == z2
 
 
+
+def test_a_four_tooth_difference_fouls_both_ways():
+    """30 teeth in 34: far inside KHK's internal-gear limits at 20 deg full depth, the tips
+    foul as the pinion leaves the mesh (trochoid) and it cannot be slid in radially
+    (trimming); 30 in 50 clears both (and the help's scan says 47 is the least)."""
+    _, tight = pair_of(gear("p", 30), gear("r", 34, kind=GearKind.INTERNAL), kind=MeshKind.INTERNAL)
+    (d,) = [d for d in tight if d.code == "internal-interference"]
+    assert [n.split(":")[0] for n in d.notes] == ["trochoid interference", "trimming interference"]
+    _, wide = pair_of(gear("p", 30), gear("r", 50, kind=GearKind.INTERNAL), kind=MeshKind.INTERNAL)
+    assert "internal-interference" not in codes(wide)
+
+
 def test_pitch_line_speed_from_a_drive():
     from gearlang.model import Analysis, Drive
     from test_pairs_kit import SPAN

@@ -79,7 +79,7 @@ def _load(args: argparse.Namespace, progress: Callable[[str], None] = lambda mes
 
 class Progress:
     """On a terminal, from the command's first second: the step, a bar of work units done
-    out of the total (compile, checks, layout, loading build123d, each gear solid, each
+    out of the total (compile, checks, loading build123d, layout, each gear solid, each
     solid and mesh checked, the write), elapsed time and an ETA. Silent otherwise."""
 
     def __init__(self, enabled: bool, total: int = 0):
@@ -100,7 +100,7 @@ class Progress:
                                           TextColumn("eta"), TimeRemainingColumn(),
                                           console=Console(stderr=True), transient=True)
             self._progress.__enter__()
-            self._task = self._progress.add_task("loading build123d", total=self.total or None)
+            self._task = self._progress.add_task("compiling", total=self.total or None)
         return self
 
     def expect(self, units: int) -> None:
@@ -131,7 +131,7 @@ class Progress:
             self._progress.__exit__(*exc)
 
 
-STAGES = ("compiling", "checking for CAD", "laying out", "loading build123d")
+STAGES = ("compiling", "checking for CAD", "loading build123d", "laying out")
 """The work before the first solid, one progress unit each."""
 
 
@@ -181,20 +181,22 @@ def run_cad(args: argparse.Namespace) -> int:
     stages: dict[str, float] = {}
     with Progress(sys.stderr.isatty() and args.format == "text",
                   len(STAGES) + (1 if args.output else 0)) as shown:
-        shown("loading build123d", 0)
-        missing = missing_extra("cad", "cad")
-        if missing is not None:
-            _render([missing], args)
-            return _refusal(args, EXIT_USAGE)
-        stages["loading build123d"] = time.perf_counter() - started
         if args.output:
             problem = _output_problem(args.output)
             if problem:
                 return usage("cad", problem)
-        shown("compiling")
+        # the spec first: its errors come in a second, not after build123d's five
+        shown("compiling", 0)
         model, train, status = _load(args, shown)
         if train is None:
             return _refusal(args, status)
+        compiled = time.perf_counter()
+        shown("loading build123d")
+        missing = missing_extra("cad", "cad")
+        if missing is not None:
+            _render([missing], args)
+            return _refusal(args, EXIT_USAGE)
+        stages["loading build123d"] = time.perf_counter() - compiled
         from gearlang.cad.solids.assembly import build_parts
         from gearlang.cad.checks.refusals import CadTooSlow, deadline, too_slow
         shown("laying out")
