@@ -89,3 +89,33 @@ def test_every_condition_cites_an_equation_of_the_theory() -> None:
         cited = re.fullmatch(r"Eq\. (1\.\d+)(?:-(1\.\d+))?", result.equation)
         assert cited is not None, (result.code, result.equation)
         assert {c for c in cited.groups() if c} <= known, (result.code, result.equation)
+
+
+def test_three_rings_on_one_planet_each_meet_the_first_at_every_planet() -> None:
+    """One planet body of 27 teeth, 3 of them on `arm`, meshes three rings (Fergusson's
+    paradox, seed Fig. 1.40, with a third ring). A planet copy k sits at 2 pi k/3; to mesh
+    ring1 and ring j at once its tooth phases must repeat at every copy, so by hand
+    (N_rj - N_r1)/n must be whole for every second ring: (76 - 72)/3 = 4/3 (ring2 fails)
+    and (78 - 72)/3 = 2 (ring3 fits). The condition holds both rings, and its error says
+    what cannot mesh."""
+    train = _train("""    gear sun (teeth = 18)
+    carrier arm
+    gear planet (teeth = 27) x 3
+    ring ring1 (teeth = 72)
+    ring ring2 (teeth = 76)
+    ring ring3 (teeth = 78)
+    revolute sun, arm, ring1, ring2, ring3 -> frame
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- ring1
+    mesh planet -- ring2
+    mesh planet -- ring3""")
+    results, diagnostics = check_train(train)
+    (fergusson,) = [r for r in results if r.code == "fergusson-assembly"]
+    assert fergusson.satisfied is False
+    assert {"ring1", "ring2", "ring3"} <= set(fergusson.gears)
+    whole = set(fergusson.exact.args) if isinstance(fergusson.exact, sympy.And) else {fergusson.exact}
+    assert {c.args[0] for c in whole} == {sympy.Rational(4, 3), sympy.Integer(2)}
+    (error,) = [d for d in diagnostics if d.code == "fergusson-assembly"]
+    assert error.message == "3 identical planets cannot mesh both rings of `arm`"
+    assert error.severity.value == "error" and error.notes == (fergusson.detail,)

@@ -53,3 +53,98 @@ def test_the_flexspline_pair_says_the_rigid_limits_are_not_applied() -> None:
     notes = [note for pair in pairs for note in pair.notes]
     assert notes and all(isinstance(note, str) and note for note in notes)
     assert any(note.startswith("flexspline mesh (wave generator)") for note in notes)
+
+
+FERGUSSON_STATED = """
+import std.tooth_systems.iso53
+train fergusson {
+    tooth_system iso53
+    module 1mm
+    ground frame
+    gear sun (teeth = 18)
+    carrier arm
+    gear planet (teeth = 27) x 3
+    ring ring1 (teeth = 72)
+    ring ring2 (teeth = 75)
+    revolute sun, arm, ring1, ring2 -> frame
+    revolute planet -> arm
+    mesh sun -- planet (center_distance = 23.25mm)
+    mesh planet -- ring1 (center_distance = 23.25mm)
+    mesh planet -- ring2
+}
+"""
+
+
+def test_a_stated_mesh_on_shared_axes_gives_its_shift_sum_in_the_json() -> None:
+    """Fergusson's paradox (seed Fig. 1.40) with `planet--ring1` stating the arm's 23.25 mm
+    too: the JSON's `shared_axes` of that mesh still gives the shift sum that reaches it
+    (Eq. 1.29-1.32), worked here: internal, z2 - z1 = 72 - 27 = 45, a = 22.5 mm,
+    cos a_w = a cos 20deg / 23.25 mm, x2 - x1 = 45 (inv a_w - inv 20deg) / (2 tan 20deg)."""
+    import math
+
+    compilation = compile_text(FERGUSSON_STATED, "fergusson.gear")
+    assert compilation.model is not None
+    pairs, _ = analyze_pairs(compilation.model.trains[0], None)
+    blocks = {(j["a"], j["b"]): j for j in (pair.to_json() for pair in pairs)}   # the report's `pairs`
+    shared = blocks[("planet", "ring1")]["shared_axes"]
+    alpha = math.radians(20)
+    working = math.acos(22.5 * math.cos(alpha) / 23.25)
+    involute = lambda a: math.tan(a) - a  # noqa: E731
+    expected = 45 * (involute(working) - involute(alpha)) / (2 * math.tan(alpha))
+    assert abs(expected - 0.835) < 5e-4                     # the header of examples/seed/fergusson.gear
+    assert shared["forced_by"] == "sun--planet" and shared["center_distance"] == 23.25
+    assert abs(shared["required_shift_sum"] - expected) <= 1e-9 * abs(expected)
+
+
+HERRINGBONE = """train t {
+    module 2mm
+    pressure_angle 20deg
+    helix 20deg
+    ground frame
+    gear pinion (teeth = 20, hand = right, herringbone)
+    gear wheel  (teeth = 40, hand = left)
+    revolute pinion, wheel -> frame
+    mesh pinion -- wheel
+}
+"""
+
+
+def test_a_herringbone_against_a_single_helix_labels_both_gears_and_the_fix_works() -> None:
+    """A herringbone's halves have opposite hands (seed §1.10.2), so a single-helix mate
+    crosses one half: the error points at the mesh, labels the herringbone with why and the
+    mate with what it is, and its help (the flag on the mate) gives a file without it."""
+    from gearlang.analysis.api import analyze
+
+    (found,) = [d for d in analyze(HERRINGBONE).diagnostics if d.code == "herringbone-single-helix"]
+    assert (found.span.line, found.span.column) == (9, 5)
+    assert [(l.span.line, l.message) for l in found.labels] == [
+        (6, "herringbone: two halves of opposite hands"), (7, "single-helix")]
+    assert found.help is not None and "add the flag `herringbone` to `wheel`" in found.help
+    fixed = analyze(HERRINGBONE.replace("hand = left)", "hand = left, herringbone)"))
+    assert not fixed.has_errors, [d.code for d in fixed.diagnostics]
+
+
+def test_the_worm_pair_row_of_the_axial_pressure_angle_says_its_formula() -> None:
+    """The worm's row alpha_x reads `tan(a_x) = tan(a_n) / cos(gamma)` (DIN 3975) and its
+    value is that: z1 = 2, q = 10 give tan(gamma) = 1/5, and a_n = 20 deg, so by hand
+    a_x = atan(tan 20deg / cos(atan 1/5)) = 20.36 deg."""
+    import math
+
+    from gearlang.analysis.api import analyze
+
+    result = analyze("""train reducer {
+    module 4mm
+    ground frame
+    worm w (starts = 2, diameter_factor = 10, hand = right)
+    gear wheel (teeth = 40)
+    revolute w, wheel -> frame
+    mesh w -- wheel (kind = worm, friction = 0.05)
+}
+""")
+    (pair,) = result.train().pairs
+    rows = {row[0]: row for row in pair.rows()}
+    symbol, description, _, degrees, unit = rows["alpha_x"]
+    assert description == "axial pressure angle tan(a_x) = tan(a_n) / cos(gamma)"
+    expected = math.degrees(math.atan(math.tan(math.radians(20)) / math.cos(math.atan(1 / 5))))
+    assert unit == "deg" and abs(degrees - expected) <= 1e-9 * expected
+    assert abs(expected - 20.363) < 1e-3

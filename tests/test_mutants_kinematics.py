@@ -55,3 +55,55 @@ def test_each_states_torques_sum_to_zero_and_say_so() -> None:
         values = {m: t for m, t in tr.torques.items()}
         assert sp.cancel(sp.Add(*values.values())) == 0, tr.state   # Eq. 1.25, from the torques themselves
         assert tr.sum_zero and tr.relation == sp.Add(*[torque_symbol(m) for m in values]), tr.state
+
+
+def test_a_ring_welded_to_the_ground_still_has_the_arm_as_its_meshes_carrier() -> None:
+    """`join ring, frame` holds the ring without a joint of its own, so its axis is the
+    ground's; written ring first (`mesh ring -- planet`), the planet's axis is fixed in the
+    arm, which turns in the ground: the arm holds both axes (the transfer vertex, seed §1.4)."""
+    from gearlang.analysis.kinematics.graph import build_graph
+    from gearlang.frontend import compile_text
+
+    compilation = compile_text("""train t {
+    module 1mm
+    ground frame
+    gear sun (teeth = 24)
+    carrier arm
+    gear planet (teeth = 18)
+    ring ring (teeth = 60)
+    revolute sun, arm -> frame
+    join ring, frame
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh ring -- planet
+}
+""", "t.gear")
+    assert compilation.model is not None and not compilation.diagnostics.has_errors
+    graph = build_graph(compilation.model.trains[0])
+    assert {edge.name: edge.carrier for edge in graph.meshes} == {"sun--planet": "arm", "ring--planet": "arm"}
+    assert graph.diagnostics == []
+
+
+def test_the_speed_relation_of_three_members_leaves_out_a_speed_it_does_not_hold() -> None:
+    """A planetary (sun 24, planet 18, ring 60) with an idler of 48 teeth meshing the sun on
+    a fixed axis: the main members are sun, arm, idler (declaration order), and with sun and
+    arm as the inputs the idler's speed is w_idler = -24/48 w_sun (Eq. 1.1), so the relation
+    cleared of fractions (Eq. 1.23c) is w_sun + 2 w_idler = 0, with no arm term."""
+    result = analyze("""train t {
+    module 1mm
+    ground frame
+    gear sun (teeth = 24)
+    carrier arm
+    gear idler (teeth = 48)
+    gear planet (teeth = 18)
+    ring ring (teeth = 60)
+    revolute sun, arm, idler, ring -> frame
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- ring
+    mesh sun -- idler
+}
+""")
+    relation = result.trains[0].speed_relation
+    assert relation is not None
+    assert sympy.expand(relation - (speed_symbol("sun") + 2 * speed_symbol("idler"))) == 0
