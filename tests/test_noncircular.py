@@ -81,6 +81,17 @@ def test_numeric_route_when_sympy_has_no_antiderivative():
         2 * math.pi * 1.2660658777520082 / 3, rel=1e-12)
 
 
+
+def test_integrate_exact_is_a_closed_form_or_none():
+    """sympy answers an integral it cannot do with the Integral itself; integrate_exact must
+    say None then (the callers take anything else as exact: the free-param integral's
+    "exact" method, the v_o(v) row). By hand, integral_0^v (1 + 3/10 cos s) ds =
+    v + 3/10 sin v; sin(cos s) has no elementary antiderivative (a Bessel-type series)."""
+    from gearlang.analysis.noncircular.transmission import integrate_exact
+    found = integrate_exact(1 + R(3, 10) * sympy.cos(V), 30, V)
+    assert found is not None and sympy.simplify(found - (V + R(3, 10) * sympy.sin(V))) == 0
+    assert integrate_exact(1 + sympy.sin(sympy.cos(V)) / 10, 30, V) is None
+
 def test_derivatives_of_g():
     g = 1 + R(3, 10) * sympy.cos(V)
     d = derivatives(g)

@@ -232,3 +232,23 @@ def test_numeric_values_are_exact_fractions_or_decimals() -> None:
     decimal = deadline.finish(sympy.sqrt(3) / 2)
     assert decimal.is_Float and abs(decimal - sympy.sqrt(3) / 2) < 1e-28
     assert deadline.finish(sympy.Symbol("w_sun")) == sympy.Symbol("w_sun")
+
+
+@pytest.mark.parametrize("seconds, note", [
+    (0.25, "0.25 s of CPU symbolically, then 10 s with numbers"),   # the numeric floor, 10 s
+    (12.0, "12 s of CPU symbolically, then 12 s with numbers"),     # never less than the limit
+])
+def test_the_timeout_error_says_how_long_each_route_had(seconds: float, note: str) -> None:
+    """The `analysis-timeout` error's note gives the two budgets the train had: its
+    symbolic seconds, then max(those, NUMERIC_SECONDS = 10 s) with numbers (TrainBudget.run),
+    and the help the limit to raise, four times the one that ran out."""
+    budget = deadline.TrainBudget(seconds)
+    budget.fell_back.append("the ratios")
+    budget.gave_up.append("the ratios")
+    (error,) = budget.diagnostics("stack", None)
+    assert error.code == "analysis-timeout" and error.severity.value == "error"
+    assert error.message == ("the analysis of train `stack` ran out of time even with the "
+                             "parameters' values substituted: no result for the ratios")
+    assert error.notes == (note,)
+    assert error.help is not None and error.help.endswith(
+        f"`--limit symbolic_seconds={4 * seconds:g}` (docs/limits.md)")
