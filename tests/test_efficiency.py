@@ -169,6 +169,9 @@ def test_fergusson_driven_backwards_locks_below_its_threshold() -> None:
     result, (locked,) = results(_fergusson(("0.97", "0.97", "0.97"), block))
     assert locked.self_locking and locked.efficiency is None
     assert [d.code for d in result.diagnostics if d.code == "self-locking"] == ["self-locking"]
+    (warned,) = [d for d in result.diagnostics if d.code == "self-locking"]
+    assert warned.message == ("`ring2` cannot drive `sun` with `ring1` held: the mesh friction "
+                              "locks the train")
 
 
 def test_friction_gives_eta_from_the_tooth_loss_factor() -> None:

@@ -36,6 +36,15 @@ train helical_pair {
     expected = 10 * sympy.sin(sympy.pi / 9) / sympy.pi
     assert sympy.simplify(pair.exact("contact_ratio_axial") - expected) == 0
     assert pair.exact("face_width") == sympy.Rational(20, 1000)
+    # Eq. 1.8 at the pinion's tip: m_t = 2 mm / cos 20deg, r = 20 m_t / 2, r_a = r + 2 mm
+    # (ISO 53 addendum m_n), tan psi_a = r_a tan psi_p / r; the row in degrees
+    import math
+    rows = {row[0]: row for row in pair.rows()}
+    _, description, _, degrees, unit = rows["psi_a,pinion"]
+    radius = 10 * 2 / math.cos(math.radians(20))
+    expected = math.degrees(math.atan((radius + 2) * math.tan(math.radians(20)) / radius))
+    assert (description, unit) == ("spiral angle at `pinion`'s tip radius", "deg")
+    assert abs(degrees - expected) <= 1e-9 * expected
 
 
 def test_the_flexspline_pair_says_the_rigid_limits_are_not_applied() -> None:

@@ -107,3 +107,30 @@ def test_the_speed_relation_of_three_members_leaves_out_a_speed_it_does_not_hold
     relation = result.trains[0].speed_relation
     assert relation is not None
     assert sympy.expand(relation - (speed_symbol("sun") + 2 * speed_symbol("idler"))) == 0
+
+
+def test_a_planet_count_given_by_a_param_expands_into_that_many_planets() -> None:
+    """`x n` with `param n = 3`: the graph binds the param before it expands the array, so
+    three planets mesh the sun and the ring (sun 24 + ring 60 = 84 = 28 * 3, Eq. 1.28), and
+    the count is not taken for a symbolic one."""
+    from gearlang.analysis.kinematics.graph import build_graph
+    from gearlang.frontend import compile_text
+
+    compilation = compile_text("""param n = 3 "planets"
+train t {
+    module 1mm
+    ground frame
+    gear sun (teeth = 24)
+    carrier arm
+    gear planet (teeth = 18) x n
+    ring ring (teeth = 60)
+    revolute sun, arm, ring -> frame
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- ring
+}
+""", "t.gear")
+    assert compilation.model is not None and not compilation.diagnostics.has_errors
+    graph = build_graph(compilation.model.trains[0])
+    assert graph.copies["planet"] == ["planet[1]", "planet[2]", "planet[3]"]
+    assert len(graph.meshes) == 6

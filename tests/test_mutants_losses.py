@@ -39,3 +39,29 @@ train t {
     # docs/json.md: a mesh's efficiency `source` is "given", "friction" or "ideal"
     (mesh,) = data["meshes"]
     assert (mesh["mesh"], mesh["source"], mesh["driver"]) == ("a--b", "given", "a")
+    # the torques the mesh puts on each body: T_a = -P_in/w_a = -10 N*m (it takes the
+    # input's power), T_b = P_out/w_b = 980 pi/(-50 pi) = -98/5 N*m (it gives b the rest)
+    for key, value in (("torque_a", -10), ("torque_b", R(-98, 5)), ("loss", 20 * pi),
+                       ("rolling_power", 1000 * pi)):
+        assert sympy.simplify(sympy.sympify(mesh[key]["exact"]) - value) == 0, key
+
+
+def test_no_friction_is_an_efficiency_of_exactly_one() -> None:
+    """`friction = 0`: eta = 1 - mu H_V = 1 whatever H_V is (ISO/TR 14179-2), so no heat,
+    and b takes the whole 1000 pi W at -50 pi rad/s: T_b = -20 N*m."""
+    result = analyze("""
+train t {
+    module 2mm
+    ground frame
+    gear a (teeth = 20); gear b (teeth = 40)
+    revolute a, b -> frame
+    mesh a -- b (friction = 0)
+    analyze { input a  output b  drive a = 3000rpm, 10N*m }
+}
+""")
+    assert not result.has_errors, [d.message for d in result.diagnostics]
+    (efficiency,) = result.trains[0].efficiency
+    assert efficiency.efficiency == 1
+    (mesh,) = efficiency.to_json()["meshes"]
+    assert (mesh["source"], mesh["efficiency"]["exact"], mesh["loss"]["exact"]) == ("friction", "1", "0")
+    assert mesh["torque_b"]["exact"] == "-20"

@@ -131,6 +131,15 @@ def test_centrode_checks():
     assert "centrode-concave" in {d.code for d in concave}
     _, crossing = pair(1 + R(12, 10) * sympy.cos(V))
     assert "centrode-crosses-axis" in {d.code for d in crossing}
+    # g = 1 + 6/5 cos v reaches 0 (at cos v = -5/6): there u_pi = E g_s/(g_s - 1) (Eq. 1.5)
+    # is 0, the pitch point on the input's own axis; an internal pair whose g = 9/10 +
+    # 1/5 cos v reaches 1 (at cos v = 1/2) sends it to infinity instead
+    (axis,) = [d for d in crossing if d.code == "centrode-crosses-axis"]
+    assert axis.notes[0].startswith("the pitch point u_pi = E g_s/(g_s - 1) (Eq. 1.5) passes its own axis:")
+    _, beyond = pair(R(9, 10) + R(1, 5) * sympy.cos(V), kind=MeshKind.INTERNAL, at=20)
+    (far,) = [d for d in beyond if d.code == "centrode-crosses-axis"]
+    assert far.notes[0].startswith("the pitch point u_pi = E g_s/(g_s - 1) (Eq. 1.5) passes infinity:")
+    assert far.label == "g(v) reaches 1.1"          # the largest g, 9/10 + 1/5
     _, fine = pair(1 + R(1, 10) * sympy.cos(V))
     assert fine == []
 

@@ -299,6 +299,11 @@ def test_bevel_pitch_cones():
     assert p.value("pitch_cone_angle_b") == pytest.approx(math.atan(40 / 20), rel=1e-12)
     assert p.value("cone_distance") == pytest.approx(math.hypot(20e-3, 40e-3), rel=1e-12)
     assert 1.0 < p.contact_ratio < 2.5
+    # the JSON (docs/json.md, `pairs`) in degrees and mm: tan d1 = 20/40, tan d2 = 40/20
+    j = p.to_json()
+    assert j["pitch_cone_angle"] == {"a": pytest.approx(math.degrees(math.atan(0.5)), rel=1e-12),
+                                     "b": pytest.approx(math.degrees(math.atan(2.0)), rel=1e-12)}
+    assert j["cone_distance"] == pytest.approx(math.hypot(20, 40), rel=1e-12)
 
 
 def test_bevel_cone_past_90_degrees():

@@ -172,6 +172,12 @@ def test_named_check_passes_and_fails():
     result, train, codes = run(planetary_spec("require planets_evenly_spaced", planets=4))
     assert train.requirements[0].satisfied is False
     assert "planet-spacing" in codes and "requirement-failed" in codes
+    failed = diag(result, "requirement-failed")
+    assert (failed.message, failed.label) == ("requirement `planets_evenly_spaced` does not hold",
+                                              "this check fails")
+    # labelled where the failed condition's teeth are written: the sun's `teeth = Ns` first
+    assert failed.labels and {label.message for label in failed.labels} == {"involved here"}
+    assert failed.labels[0].span.text == "Ns"
 
 
 def test_no_undercut():
