@@ -134,3 +134,29 @@ train t {
     graph = build_graph(compilation.model.trains[0])
     assert graph.copies["planet"] == ["planet[1]", "planet[2]", "planet[3]"]
     assert len(graph.meshes) == 6
+
+
+def test_an_under_constrained_block_names_a_main_member_to_hold() -> None:
+    """A planetary (mobility 2, Eq. 1.2) whose arm is joined to a shaft declared after it,
+    driven at the sun alone: the freedom left is named by a main member, a body jointed to
+    the ground (the arm; seed Table 1.3), never by the planet, which cannot be held."""
+    result = analyze("""train t {
+    module 1mm
+    ground frame
+    gear sun (teeth = 24)
+    carrier arm
+    gear planet (teeth = 18)
+    ring ring (teeth = 60)
+    shaft hub
+    revolute sun, arm, ring -> frame
+    revolute planet -> arm
+    join arm, hub
+    mesh sun -- planet
+    mesh planet -- ring
+    analyze { input sun  output ring }
+}
+""")
+    (found,) = [d for d in result.diagnostics if d.code == "under-constrained"]
+    assert found.message == ("`ring` does not follow from `sun` alone: the train has mobility 2 "
+                             "here; hold or drive `arm`")
+    assert found.span is not None and found.span.line == 14

@@ -105,7 +105,8 @@ def test_a_lowered_limit_gives_the_note(runs: tuple[AnalysisResult, AnalysisResu
     (note,) = [d for d in limited.diagnostics if d.code == "symbolic-timeout"]
     assert note.severity.value == "note"
     assert note.span is not None and note.span.text == "stack"
-    assert "ran out of its 0.05 s of CPU in the " in note.message
+    assert note.message.startswith("the symbolic analysis of train `stack` ran out of its 0.05 s "
+                                   "of CPU in the ")
     assert "the ratios" in note.notes[0] and "the torque relations" in note.notes[0]
     assert "--limit symbolic_seconds=" in (note.help or "")
     assert "analysis-timeout" not in _codes(limited)
