@@ -118,6 +118,12 @@ EQUIVALENT: dict[str, str] = {
     "gearlang.analysis.constraints.planet_sets.x_find_clusters__mutmut_28":
         "`or` -> `and` in the guard on a mesh's gears: both ends of every mesh are gears "
         "of the train (the front end resolves them), so the guard is never true either way",
+    "gearlang.analysis.kinematics.graph.x_find_carrier__mutmut_43":
+        "`da >= db` for `da > db`: with equal depths both bases are at one depth, so neither is "
+        "the other's ancestor (equal bases returned above) and both choices return None",
+    "gearlang.analysis.losses.train.x__skipped__mutmut_22":
+        "the help's example param `Ns` written `ns`: an arbitrary example name, valid gearlang "
+        "either way, that names no param of the user's file",
 }
 
 PYTEST_ARGS = ["-x", "-q", "-p", "no:xdist", "-p", "no:cacheprovider", "-W", "ignore",

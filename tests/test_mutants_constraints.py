@@ -119,3 +119,28 @@ def test_three_rings_on_one_planet_each_meet_the_first_at_every_planet() -> None
     (error,) = [d for d in diagnostics if d.code == "fergusson-assembly"]
     assert error.message == "3 identical planets cannot mesh both rings of `arm`"
     assert error.severity.value == "error" and error.notes == (fergusson.detail,)
+
+
+def test_the_clearance_condition_in_symbols_is_chord_against_tip_diameter() -> None:
+    """Neighbouring planets clear when the chord between their centres beats the tip
+    diameter (Eq. 1.27's companion): 2 a sin(pi/n) > 2 r_a, with a = (N_s + N_p) m/2 and
+    r_a = N_p m/2 + m (ISO 53 addendum, no shift). Module 2 mm, in metres:
+    lhs = (N_s + N_p) sin(pi/n)/500, rhs = N_p/500 + 1/250; at 30, 21 and n = 3 the chord
+    51 sqrt(3) mm beats 46 mm."""
+    from gearlang.analysis.constraints.assembly import COUNT
+
+    train = _train("""    gear sun (teeth = 30)
+    carrier arm
+    gear planet (teeth = 21) x 3
+    ring annulus (teeth = 72)
+    revolute sun, arm, annulus -> frame
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- annulus""")
+    results, _ = check_train(train)
+    (clear,) = [r for r in results if r.code == "planet-clearance"]
+    n_s, n_p = sympy.Symbol("N_sun", positive=True), sympy.Symbol("N_planet", positive=True)
+    assert isinstance(clear.relation, sympy.StrictGreaterThan)
+    assert sympy.simplify(clear.relation.lhs - (n_s + n_p) * sympy.sin(sympy.pi / COUNT) / 500) == 0
+    assert sympy.simplify(clear.relation.rhs - (n_p / 500 + sympy.Rational(1, 250))) == 0
+    assert sympy.simplify(clear.exact.lhs - 51 * sympy.sqrt(3) / 1000) == 0 and clear.satisfied is True
