@@ -129,6 +129,8 @@ def test_a_herringbone_against_a_single_helix_labels_both_gears_and_the_fix_work
     assert [(l.span.line, l.message) for l in found.labels] == [
         (6, "herringbone: two halves of opposite hands"), (7, "single-helix")]
     assert found.help is not None and "add the flag `herringbone` to `wheel`" in found.help
+    assert found.notes == ("a single helix matches one half of the herringbone; the other half's "
+                           "teeth lean the other way and cross it",)
     fixed = analyze(HERRINGBONE.replace("hand = left)", "hand = left, herringbone)"))
     assert not fixed.has_errors, [d.code for d in fixed.diagnostics]
 
@@ -157,3 +159,57 @@ def test_the_worm_pair_row_of_the_axial_pressure_angle_says_its_formula() -> Non
     expected = math.degrees(math.atan(math.tan(math.radians(20)) / math.cos(math.atan(1 / 5))))
     assert unit == "deg" and abs(degrees - expected) <= 1e-9 * expected
     assert abs(expected - 20.363) < 1e-3
+    # the JSON in mm: m_x = 4 mm, lead p_z = z1 pi m_x = 8 pi mm (DIN 3975)
+    worm = pair.to_json()["worm"]
+    assert worm["axial_module"] == 4.0
+    assert abs(worm["lead"] - 8 * math.pi) <= 1e-12 * 8 * math.pi
+
+
+def test_every_pair_quantity_cites_an_equation_of_the_theory_or_a_standard() -> None:
+    """The pair rows of an internal spur pair and of tests/test_pairs.py's helical pair
+    print their source beside each value; one that cites the textbook chapter is exactly
+    `Eq. 1.N` (with its a/b part) of an equation docs/theory.md summarises, and the
+    operating pitch radii cite Eq. 1.5a and 1.5b (u_pi = E g/(g - 1), u_po = -E/(g - 1))."""
+    import re
+    from pathlib import Path
+
+    theory = (Path(__file__).resolve().parents[1] / "docs" / "theory.md").read_text(encoding="utf-8")
+    known = set(re.findall(r"1\.\d+[ab]?", theory))
+    texts = ["""
+import std.tooth_systems.iso53
+train inner {
+    tooth_system iso53
+    module 2mm
+    ground frame
+    gear pinion (teeth = 20)
+    ring annulus (teeth = 60)
+    revolute pinion, annulus -> frame
+    mesh pinion -- annulus
+}
+""", """
+import std.tooth_systems.iso53
+train helical_pair {
+    tooth_system iso53
+    module 2mm
+    pressure_angle 20deg
+    helix 20deg
+    ground frame
+    gear pinion (teeth = 20, hand = right, face_width = 20mm)
+    gear wheel  (teeth = 40, hand = left, face_width = 20mm)
+    revolute pinion, wheel -> frame
+    mesh pinion -- wheel
+}
+"""]
+    cited = set()
+    for text in texts:
+        compilation = compile_text(text, "t.gear")
+        assert compilation.model is not None
+        (pair,), _ = analyze_pairs(compilation.model.trains[0], None)
+        for quantity in pair.quantities:
+            source = quantity.equation
+            if "Eq." not in source:
+                continue   # a standard (DIN 3975, ISO 21771), a formula written out, or none
+            found = re.fullmatch(r"Eq\. (1\.\d+[ab]?)", source)
+            assert found is not None and found.group(1) in known, (quantity.key, source)
+            cited.add(found.group(1))
+    assert {"1.5a", "1.5b", "1.8"} <= cited
