@@ -65,3 +65,31 @@ train t {
     (mesh,) = efficiency.to_json()["meshes"]
     assert (mesh["source"], mesh["efficiency"]["exact"], mesh["loss"]["exact"]) == ("friction", "1", "0")
     assert mesh["torque_b"]["exact"] == "-20"
+
+
+def test_a_worm_drives_its_wheel_at_z1_over_z2_with_the_worm_efficiency() -> None:
+    """tests/test_worm.py's reducer (z1 = 2, q = 10, z2 = 40, friction 0.05, right hand),
+    the worm at 1500 rpm with 2 N*m. By hand: w_w = 50 pi rad/s, w_wheel = 50 pi * 2/40 =
+    5 pi/2 rad/s; ideally T_out = -2 * 40/2 = -40 N*m; with eta = tan(gamma)/tan(gamma + rho'),
+    tan(gamma) = 1/5, rho' = atan(0.05/cos 20deg) (the worm's own efficiency), -40 eta N*m."""
+    import math
+
+    result = analyze("""train reducer {
+    module 4mm
+    ground frame
+    worm w (starts = 2, diameter_factor = 10, hand = right)
+    gear wheel (teeth = 40)
+    revolute w, wheel -> frame
+    mesh w -- wheel (kind = worm, friction = 0.05)
+    analyze { input w  output wheel  drive w = 1500rpm, 2N*m }
+}
+""")
+    assert not result.has_errors, [d.message for d in result.diagnostics]
+    (efficiency,) = result.trains[0].efficiency
+    data = efficiency.to_json()
+    gamma, rho = math.atan(1 / 5), math.atan(0.05 / math.cos(math.radians(20)))
+    eta = math.tan(gamma) / math.tan(gamma + rho)
+    assert sympy.sympify(data["output_speed"]["exact"]) == 5 * sympy.pi / 2
+    assert sympy.sympify(data["ideal_output_torque"]["exact"]) == -40
+    assert abs(data["output_torque"]["float"] + 40 * eta) <= 1e-12 * 40 * eta
+    assert abs(data["efficiency"]["float"] - eta) <= 1e-12 * eta
