@@ -213,3 +213,34 @@ train helical_pair {
             assert found is not None and found.group(1) in known, (quantity.key, source)
             cited.add(found.group(1))
     assert {"1.5a", "1.5b", "1.8"} <= cited
+
+
+def test_an_internal_pair_too_close_in_teeth_points_at_both_tooth_counts() -> None:
+    """An 18-tooth pinion in a 60-tooth ring (module 1 mm, ISO 53, 20 deg): by hand r_a2 =
+    30 - 1 = 29 mm, r_b2 = 30 cos 20deg, so 1 - tan(a_a2)/tan(20deg) = 0.336 > z1/z2 = 0.3
+    (KHK internal-gear limit): the ring's tips reach inside the pinion's base circle. The
+    warning labels each `teeth = ...` value with its count and asks for
+    ceil(60 * 0.336) = 21 pinion teeth."""
+    import math
+
+    text = """
+import std.tooth_systems.iso53
+train inner {
+    tooth_system iso53
+    module 1mm
+    ground frame
+    gear pinion (teeth = 18)
+    ring annulus (teeth = 60)
+    revolute pinion, annulus -> frame
+    mesh pinion -- annulus
+}
+"""
+    compilation = compile_text(text, "inner.gear")
+    assert compilation.model is not None
+    _, diagnostics = analyze_pairs(compilation.model.trains[0], None)
+    (found,) = [d for d in diagnostics if d.code == "involute-interference"]
+    limit = 1 - math.tan(math.acos(30 * math.cos(math.radians(20)) / 29)) / math.tan(math.radians(20))
+    assert 18 / 60 < limit and math.ceil(60 * limit) == 21
+    assert [(l.span.line, l.span.text, l.message) for l in found.labels] == [
+        (7, "18", "18 teeth"), (8, "60", "60 teeth")]
+    assert found.help is not None and found.help.startswith("give `pinion` at least 21 teeth")
