@@ -58,3 +58,14 @@ def test_an_angle_that_depends_on_itself_is_left_alone() -> None:
     angles = {v_b: ("b", "frame")}
     found = at_input_angle(sympy.cos(v_b), angles, "frame", "a", lambda body: 1 + v_b / 10)
     assert found == sympy.cos(v_b)
+
+
+def test_an_angle_on_a_moving_carrier_is_the_difference_of_the_two() -> None:
+    # b turns at 1/2 and its carrier `arm` at 1/3 of the input about the ground: b's angle
+    # relative to the arm is v/2 - v/3 = v/6 (seed §1.15: g is read at the driver's angle
+    # relative to the mesh's carrier), so g = 2 + cos(v_b_rel_arm) becomes 2 + cos(v/6)
+    v_b = angle_symbol("b", "arm", "frame")
+    angles = {v_b: ("b", "arm")}
+    rates = {"b": sympy.Rational(1, 2), "arm": sympy.Rational(1, 3)}
+    found = at_input_angle(2 + sympy.cos(v_b), angles, "frame", "a", rates.get)
+    assert sympy.simplify(found - (2 + sympy.cos(v / 6))) == 0
