@@ -130,6 +130,9 @@ EQUIVALENT: dict[str, str] = {
     "gearlang.analysis.losses.train.x__skipped__mutmut_22":
         "the help's example param `Ns` written `ns`: an arbitrary example name, valid gearlang "
         "either way, that names no param of the user's file",
+    "gearlang.analysis.losses.factors.x_mesh_efficiencies__mutmut_139":
+        "MeshEfficiency(..., loss_factor=None): nothing reads the field (the pair's H_V row and "
+        "its JSON take the local `factor`), and mesh_efficiencies is the losses room's own",
 }
 
 PYTEST_ARGS = ["-x", "-q", "-p", "no:xdist", "-p", "no:cacheprovider", "-W", "ignore",

@@ -244,3 +244,33 @@ train inner {
     assert [(l.span.line, l.span.text, l.message) for l in found.labels] == [
         (7, "18", "18 teeth"), (8, "60", "60 teeth")]
     assert found.help is not None and found.help.startswith("give `pinion` at least 21 teeth")
+
+
+def test_the_path_of_contact_parts_are_the_tip_to_pitch_point_lengths() -> None:
+    """A standard 20/40 spur pair, module 2 mm, ISO 53 at 20 deg: on the line of action the
+    pinion's tip is sqrt(r_a1^2 - r_b1^2) - r_1 sin 20deg from the pitch point, r_a1 = 22 mm,
+    r_b1 = 20 cos 20deg mm (and the wheel's with 42 and 40 mm); their sum over the base
+    pitch 2 pi cos 20deg mm is the transverse contact ratio (seed §1.11.1), about 1.64."""
+    import math
+
+    compilation = compile_text("""
+import std.tooth_systems.iso53
+train spur {
+    tooth_system iso53
+    module 2mm
+    ground frame
+    gear pinion (teeth = 20)
+    gear wheel (teeth = 40)
+    revolute pinion, wheel -> frame
+    mesh pinion -- wheel
+}
+""", "spur.gear")
+    assert compilation.model is not None
+    (pair,), _ = analyze_pairs(compilation.model.trains[0], None)
+    alpha = math.radians(20)
+    part = lambda tip, r: (math.sqrt(tip ** 2 - (r * math.cos(alpha)) ** 2) - r * math.sin(alpha)) / 1000  # noqa: E731
+    recess, approach = part(22, 20), part(42, 40)
+    assert abs(pair.value("recess_length") - recess) <= 1e-12 * recess
+    assert abs(pair.value("approach_length") - approach) <= 1e-12 * approach
+    ratio = (recess + approach) / (2 * math.pi * math.cos(alpha) / 1000)
+    assert abs(pair.value("contact_ratio_transverse") - ratio) <= 1e-12 * ratio and 1.6 < ratio < 1.7

@@ -160,3 +160,26 @@ def test_an_under_constrained_block_names_a_main_member_to_hold() -> None:
     assert found.message == ("`ring` does not follow from `sun` alone: the train has mobility 2 "
                              "here; hold or drive `arm`")
     assert found.span is not None and found.span.line == 14
+
+
+def test_states_no_block_asks_about_are_taken_on_the_input_and_output_shafts() -> None:
+    """examples/simpson_3speed.gear without its analyze block and requires: each state is
+    still taken from the `input` shaft to the `output` shaft. By hand with k = N_r/N_s =
+    72/30 = 12/5 and Willis' w_s = (1 + k) w_c - k w_r (Eq. 1.23) on each set (front ring
+    in, front carrier = rear ring = out): first (rear carrier held) g = k/(1 + 2k) = 12/29,
+    second (sun held) k/(1 + k) = 12/17, third (locked) 1, reverse (sun in, rear carrier
+    held, w_s = -k w_out) -1/k = -5/12."""
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "simpson_3speed.gear").read_text()
+    text = re.sub(r"\n\s*require [^\n]*", "", re.sub(r"\n\s*analyze \{[^}]*\}", "", text))
+    result = analyze(text, "simpson.gear")
+    k = R(12, 5)
+    expected = {"first": k / (1 + 2 * k), "second": k / (1 + k), "third": 1, "reverse": -1 / k}
+    states = {s.name: s for s in result.trains[0].states}
+    assert set(states) == set(expected)
+    for name, g in expected.items():
+        state = states[name]
+        assert (state.input, state.output, state.mobility) == ("input", "output", 1), name
+        assert state.ratio is not None and state.ratio.g == g, name
