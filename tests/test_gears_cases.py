@@ -97,3 +97,28 @@ def test_module_and_diametral_pitch_set_in_one_scope_conflict() -> None:
     alone = compile_text("train t {\n    diametral_pitch 10/in\n" + body + "}\n")
     assert not alone.diagnostics.has_errors
     assert alone.model.trains[0].gears["a"].module == sympy.Rational(127, 50000)   # 1/(10/in) = 2.54 mm
+
+
+def test_a_missing_hand_is_the_opposite_of_its_mate_on_a_parallel_external_mesh() -> None:
+    """Helical gears on parallel axes mesh externally with opposite hands (seed §1.10): the
+    wheel declared first without a hand takes `left` from the right-handed pinion, and a
+    spur idler in the same train, outside every helical link, keeps no hand."""
+    compilation = compile_text("""train t {
+    module 2mm
+    helix 20deg
+    ground frame
+    gear wheel (teeth = 40)
+    gear pinion (teeth = 20, hand = right)
+    gear idler (teeth = 30, helix = 0deg)
+    gear other (teeth = 30, helix = 0deg)
+    revolute wheel, pinion, idler, other -> frame
+    mesh pinion -- wheel
+    mesh idler -- other
+}
+""")
+    assert compilation.model is not None and not compilation.diagnostics.has_errors, \
+        [d.code for d in compilation.diagnostics]
+    gears = compilation.model.trains[0].gears
+    assert gears["pinion"].hand is not None and gears["pinion"].hand.value == "right"
+    assert gears["wheel"].hand is not None and gears["wheel"].hand.value == "left"
+    assert gears["idler"].hand is None

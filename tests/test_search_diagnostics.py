@@ -165,3 +165,15 @@ def test_a_domain_naming_no_series_says_where_one_comes_from_and_nothing_more(do
     fixed = "import std.series.iso54\n" + text if "iso54" in domain else \
         "series my_modules = [1mm, 1.5mm, 2mm]\n" + text
     assert _codes(fixed) == []
+
+
+def test_a_domain_list_holding_a_free_param_is_bad_domain() -> None:
+    """`param n in [3, k]` with `k` a param without a value: a searched list must hold
+    numbers (docs/language.md, search domains), and `k` is a symbol, so the error is at
+    `k` (line 2, column 16), not a domain of the symbol."""
+    text = ('param k "free"\nparam n in [3, k]\ntrain t {\n    module 2mm\n    ground frame\n'
+            '    gear a (teeth = n)\n    gear b (teeth = 40)\n    revolute a, b -> frame\n'
+            '    mesh a -- b\n}\n')
+    found = [d for d in compile_text(text, "d.gear").diagnostics if d.code == "bad-domain"]
+    assert [(d.message, d.span.line, d.span.column, d.span.text) for d in found] == [
+        ("the values of `n` must be numbers of one kind", 2, 16, "k")]
