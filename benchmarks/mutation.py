@@ -133,6 +133,12 @@ EQUIVALENT: dict[str, str] = {
     "gearlang.analysis.losses.factors.x_mesh_efficiencies__mutmut_139":
         "MeshEfficiency(..., loss_factor=None): nothing reads the field (the pair's H_V row and "
         "its JSON take the local `factor`), and mesh_efficiencies is the losses room's own",
+    "gearlang.semantics.mechanism.meshes.x__gear_of__mutmut_23":
+        "`body.gears if body or True`: the accumulator holds every body and the ground, so a "
+        "member of kind body or ground always finds its body (`mesh frame -- b` is tested)",
+    "gearlang.semantics.order.x_names_used__mutmut_25":
+        "the walk also enters each node's `span`: a Span holds positions, never a NameExpr, "
+        "so the names found are the same",
 }
 
 PYTEST_ARGS = ["-x", "-q", "-p", "no:xdist", "-p", "no:cacheprovider", "-W", "ignore",

@@ -246,3 +246,9 @@ def test_expansion_past_the_body_limit_stops_at_once() -> None:
     text = (f"component c() {{ ground g\n carrier {carriers} }}\ntrain t {{ ground f\n"
             + "".join(f" set s{i} = c()\n" for i in range(100)) + "}")
     assert [d.code for d in compile_text(text).diagnostics] == ["too-many-bodies"]
+
+
+def test_a_unit_mismatch_names_both_kinds() -> None:
+    """2 mm / 3 s is no quantity gearlang knows (a length over a time): the error names both."""
+    (found,) = compile_text("param x = 2mm / 3s\n", "e.gear").diagnostics
+    assert (found.code, found.message) == ("unit-mismatch", "cannot divide a length by a time")

@@ -80,3 +80,18 @@ def test_a_second_speed_in_a_drive_is_an_error(values: str, second: str) -> None
     """It was dropped with the whole drive and no diagnostic: the report then had no torques."""
     found = errors(text_of(analyze=f"drive a = {values}"))
     assert [(d.code, d.span.line, d.span.text) for d in found] == [("drive-value-twice", 10, second)]
+
+
+def test_a_mesh_names_a_body_with_one_gear_or_the_ground() -> None:
+    """`mesh hub -- b` with `body hub { gear g (teeth = 20) }`: the body's only gear meshes;
+    `mesh frame -- b`: the ground has no teeth, a mesh-not-gear error at `frame` (line 7,
+    column 10)."""
+    base = ("train t {\n    module 2mm\n    ground frame\n    body hub { gear g (teeth = 20) }\n"
+            "    gear b (teeth = 40)\n    revolute hub, b -> frame\n    MESH\n}\n")
+    through_body = compile_text(base.replace("MESH", "mesh hub -- b"), "m.gear")
+    assert through_body.model is not None and not through_body.diagnostics.has_errors
+    assert [(m.a, m.b) for m in through_body.model.trains[0].meshes] == [("g", "b")]
+    ground = compile_text(base.replace("MESH", "mesh frame -- b"), "m.gear")
+    assert [(d.code, d.message, d.span.line, d.span.column) for d in ground.diagnostics] == [
+        ("mesh-not-gear", "`frame` has no teeth, so it cannot mesh", 7, 10)]
+
