@@ -139,6 +139,9 @@ EQUIVALENT: dict[str, str] = {
     "gearlang.semantics.order.x_names_used__mutmut_25":
         "the walk also enters each node's `span`: a Span holds positions, never a NameExpr, "
         "so the names found are the same",
+    "gearlang.cad.profiles.rack.x_rack_outline__mutmut_63":
+        "`points[2:1] = []` for `points[1:1] = []`: both assign nothing to an empty slice "
+        "(the line is a no-op either way)",
 }
 
 PYTEST_ARGS = ["-x", "-q", "-p", "no:xdist", "-p", "no:cacheprovider", "-W", "ignore",

@@ -306,3 +306,20 @@ def test_what_the_pair_cannot_be_is_said(change, code) -> None:
         source = source.replace("gear b (noncircular)", "gear b (noncircular, face_width = 12mm)")
     model = compile_text(source, "t.gear").model
     assert code in {d.code for d in cad_diagnostics(model.trains[0])}
+
+
+def test_the_basic_rack_repeats_at_pi_m_with_its_tips_where_the_flanks_put_them() -> None:
+    """Three teeth of the module-2 basic rack, 20 deg: by hand the pitch is pi m = 2 pi mm,
+    each tip flat spans +-(pi m/4 - h_a tan 20deg) = +-(pi/2 - 2 tan 20deg) mm about its
+    centre at y = h_a = 2 mm, the roots lie at y = -1.25 m = -2.5 mm and the bar 3 m lower."""
+    from gearlang.cad.profiles.rack import rack_outline
+    from gearlang.cad.spec import GearSpec
+
+    spec = GearSpec(module=2.0, teeth=20, pressure_angle=math.radians(20), face_width=10.0)
+    points = rack_outline(spec, 0.0, 3)
+    pitch, half_tip = 2 * math.pi, math.pi / 2 - 2 * math.tan(math.radians(20))
+    tips = sorted(x for x, y in points if abs(y - 2.0) < 1e-12)
+    expected = sorted(c + s * half_tip for c in (-pitch, 0.0, pitch) for s in (-1, 1))
+    assert tips == pytest.approx(expected, rel=1e-12)
+    assert min(y for _, y in points) == pytest.approx(-8.5, rel=1e-12)
+    assert max(x for x, _ in points) == pytest.approx(1.5 * pitch, rel=1e-12)
