@@ -57,41 +57,54 @@ ROOMS = {"analysis": "gearlang/analysis", "semantics": "gearlang/semantics",
 # check it, fastest killers first.
 TESTS: dict[str, list[str]] = {
     "analysis": ["tests/test_kinematics.py", "tests/test_api.py"],
-    "analysis.api": ["tests/test_api.py", "tests/test_kinematics.py"],
+    "analysis.api": ["tests/test_api_cases.py", "tests/test_api.py", "tests/test_kinematics.py",
+                     "tests/test_symbolic_limit.py::test_a_lowered_limit_gives_the_note"],
     "analysis.constraints": ["tests/test_mutants_constraints.py", "tests/test_constraints.py"],
+    "analysis.constraints.assembly": ["tests/test_mutants_constraints.py", "tests/test_assembly_cases.py",
+                                      "tests/test_constraints.py"],
     "analysis.constraints.shift": ["tests/test_coverage_shift.py", "tests/test_constraints.py"],
     "analysis.deadline": ["tests/test_symbolic_limit.py"],
-    "analysis.geometry": ["tests/test_mutants_geometry.py", "tests/test_pairs.py"],
+    "analysis.geometry": ["tests/test_mutants_geometry.py", "tests/test_pairs_cases.py", "tests/test_pairs.py"],
     "analysis.geometry.inspection": ["tests/test_inspection.py"],
     "analysis.geometry.involute": ["tests/test_pairs.py", "tests/test_inspection.py"],
-    "analysis.geometry.reverted": ["tests/test_pairs.py", "tests/test_constraints.py"],
-    "analysis.geometry.worm": ["tests/test_worm.py"],
-    "analysis.kinematics": ["tests/test_kinematics.py", "tests/test_states.py"],
+    "analysis.geometry.reverted": ["tests/test_mutants_geometry.py", "tests/test_pairs.py",
+                                   "tests/test_constraints.py"],
+    "analysis.geometry.worm": ["tests/test_mutants_geometry.py", "tests/test_worm.py"],
+    "analysis.kinematics": ["tests/test_mutants_kinematics.py", "tests/test_kinematics.py", "tests/test_states.py"],
     "analysis.kinematics.states": [   # noncircular chains are the only callers of _rate
-        "tests/test_kinematics.py", "tests/test_states.py",
+        "tests/test_mutants_kinematics.py", "tests/test_kinematics.py", "tests/test_states.py",
         "tests/test_noncircular.py::test_noncircular_chain_takes_each_g_at_its_own_driver_angle"],
-    "analysis.kinematics.angles": ["tests/test_noncircular.py"],
-    "analysis.kinematics.closure": ["tests/test_kinematics.py", "tests/test_coefficients.py"],
+    "analysis.kinematics.angles": ["tests/test_angles_cases.py", "tests/test_noncircular.py"],
+    "analysis.kinematics.closure": ["tests/test_mutants_kinematics.py", "tests/test_kinematics.py",
+                                    "tests/test_coefficients.py"],
     "analysis.kinematics.coefficients": ["tests/test_coefficients.py", "tests/test_kinematics.py"],
-    "analysis.kinematics.graph": ["tests/test_graph.py", "tests/test_kinematics.py",
-                                  "tests/test_mobility.py"],
+    "analysis.kinematics.graph": ["tests/test_mutants_kinematics.py", "tests/test_graph_cases.py",
+                                  "tests/test_graph.py", "tests/test_kinematics.py", "tests/test_mobility.py"],
     "analysis.kinematics.instant_centers": ["tests/test_mutants_kinematics.py",
                                             "tests/test_instant_centers.py"],
     "analysis.kinematics.mobility": ["tests/test_mutants_mobility.py", "tests/test_mobility.py"],
     "analysis.kinematics.statics": ["tests/test_statics.py"],
-    "analysis.losses": ["tests/test_mutants_losses.py", "tests/test_efficiency.py"],
+    "analysis.losses": ["tests/test_mutants_losses.py", "tests/test_losses_cases.py", "tests/test_efficiency.py"],
     "analysis.noncircular": ["tests/test_noncircular.py"],
+    "analysis.noncircular.compound": ["tests/test_compound_cases.py", "tests/test_noncircular.py"],
     "analysis.power": ["tests/test_power.py"],
-    "analysis.requirements": ["tests/test_mutants_requirements.py", "tests/test_requirements.py"],
-    "analysis.result": ["tests/test_api.py", "tests/test_kinematics.py",
+    "analysis.requirements": ["tests/test_mutants_requirements.py", "tests/test_requirements_cases.py",
+                              "tests/test_requirements.py"],
+    "analysis.result": ["tests/test_result_cases.py", "tests/test_api.py", "tests/test_kinematics.py",
                         "tests/test_notebook.py::test_concise_reprs"],
-    "semantics": ["tests/test_frontend.py", "tests/test_language_items.py"],
-    "semantics.checks": ["tests/test_language_items.py", "tests/test_frontend.py"],
-    "semantics.domains": ["tests/test_frontend.py", "tests/test_search_diagnostics.py"],
-    "semantics.expressions": ["tests/test_frontend.py", "tests/fuzz/test_fuzz_expressions.py"],
-    "semantics.mechanism.worms": ["tests/test_worm.py", "tests/test_frontend.py"],
-    "semantics.requirements": ["tests/test_requirements.py", "tests/test_frontend.py"],
-    "semantics.search": ["tests/test_search_diagnostics.py", "tests/test_frontend.py"],
+    "semantics": ["tests/test_frontend.py", "tests/test_language_items.py", "tests/test_ui.py"],
+    "semantics.checks": ["tests/test_language_items.py", "tests/test_frontend.py", "tests/test_ui.py"],
+    "semantics.domains": ["tests/test_frontend.py", "tests/test_search_diagnostics.py", "tests/test_ui.py"],
+    "semantics.expressions": ["tests/test_frontend.py", "tests/fuzz/test_fuzz_expressions.py", "tests/test_ui.py"],
+    "semantics.mechanism": ["tests/test_gears_cases.py", "tests/test_meshes_cases.py",
+                            "tests/test_frontend.py", "tests/test_language_items.py", "tests/test_ui.py"],
+    "semantics.mechanism.worms": ["tests/test_worm.py", "tests/test_frontend.py", "tests/test_ui.py"],
+    "semantics.requirements": ["tests/test_requirements_cases.py", "tests/test_requirements.py",
+                               "tests/test_frontend.py", "tests/test_ui.py"],
+    "semantics.scope": ["tests/test_scope_cases.py", "tests/test_frontend.py",
+                        "tests/test_language_items.py", "tests/test_ui.py"],
+    "semantics.search": ["tests/test_search_cases.py", "tests/test_search_diagnostics.py",
+                         "tests/test_frontend.py", "tests/test_ui.py"],
     "cad.profiles": ["tests/test_cad.py", "tests/test_cad_outlines.py"],
     "cad.profiles.noncircular": ["tests/test_cad_noncircular.py"],
     "cad.profiles.rack": ["tests/test_cad_noncircular.py"],
@@ -111,6 +124,24 @@ EQUIVALENT: dict[str, str] = {
     "gearlang.analysis.constraints.planet_sets.x_find_clusters__mutmut_28":
         "`or` -> `and` in the guard on a mesh's gears: both ends of every mesh are gears "
         "of the train (the front end resolves them), so the guard is never true either way",
+    "gearlang.analysis.kinematics.graph.x_find_carrier__mutmut_43":
+        "`da >= db` for `da > db`: with equal depths both bases are at one depth, so neither is "
+        "the other's ancestor (equal bases returned above) and both choices return None",
+    "gearlang.analysis.losses.train.x__skipped__mutmut_22":
+        "the help's example param `Ns` written `ns`: an arbitrary example name, valid gearlang "
+        "either way, that names no param of the user's file",
+    "gearlang.analysis.losses.factors.x_mesh_efficiencies__mutmut_139":
+        "MeshEfficiency(..., loss_factor=None): nothing reads the field (the pair's H_V row and "
+        "its JSON take the local `factor`), and mesh_efficiencies is the losses room's own",
+    "gearlang.semantics.mechanism.meshes.x__gear_of__mutmut_23":
+        "`body.gears if body or True`: the accumulator holds every body and the ground, so a "
+        "member of kind body or ground always finds its body (`mesh frame -- b` is tested)",
+    "gearlang.semantics.order.x_names_used__mutmut_25":
+        "the walk also enters each node's `span`: a Span holds positions, never a NameExpr, "
+        "so the names found are the same",
+    "gearlang.cad.profiles.rack.x_rack_outline__mutmut_63":
+        "`points[2:1] = []` for `points[1:1] = []`: both assign nothing to an empty slice "
+        "(the line is a no-op either way)",
 }
 
 PYTEST_ARGS = ["-x", "-q", "-p", "no:xdist", "-p", "no:cacheprovider", "-W", "ignore",

@@ -81,6 +81,17 @@ def test_numeric_route_when_sympy_has_no_antiderivative():
         2 * math.pi * 1.2660658777520082 / 3, rel=1e-12)
 
 
+
+def test_integrate_exact_is_a_closed_form_or_none():
+    """sympy answers an integral it cannot do with the Integral itself; integrate_exact must
+    say None then (the callers take anything else as exact: the free-param integral's
+    "exact" method, the v_o(v) row). By hand, integral_0^v (1 + 3/10 cos s) ds =
+    v + 3/10 sin v; sin(cos s) has no elementary antiderivative (a Bessel-type series)."""
+    from gearlang.analysis.noncircular.transmission import integrate_exact
+    found = integrate_exact(1 + R(3, 10) * sympy.cos(V), 30, V)
+    assert found is not None and sympy.simplify(found - (V + R(3, 10) * sympy.sin(V))) == 0
+    assert integrate_exact(1 + sympy.sin(sympy.cos(V)) / 10, 30, V) is None
+
 def test_derivatives_of_g():
     g = 1 + R(3, 10) * sympy.cos(V)
     d = derivatives(g)
@@ -120,6 +131,15 @@ def test_centrode_checks():
     assert "centrode-concave" in {d.code for d in concave}
     _, crossing = pair(1 + R(12, 10) * sympy.cos(V))
     assert "centrode-crosses-axis" in {d.code for d in crossing}
+    # g = 1 + 6/5 cos v reaches 0 (at cos v = -5/6): there u_pi = E g_s/(g_s - 1) (Eq. 1.5)
+    # is 0, the pitch point on the input's own axis; an internal pair whose g = 9/10 +
+    # 1/5 cos v reaches 1 (at cos v = 1/2) sends it to infinity instead
+    (axis,) = [d for d in crossing if d.code == "centrode-crosses-axis"]
+    assert axis.notes[0].startswith("the pitch point u_pi = E g_s/(g_s - 1) (Eq. 1.5) passes its own axis:")
+    _, beyond = pair(R(9, 10) + R(1, 5) * sympy.cos(V), kind=MeshKind.INTERNAL, at=20)
+    (far,) = [d for d in beyond if d.code == "centrode-crosses-axis"]
+    assert far.notes[0].startswith("the pitch point u_pi = E g_s/(g_s - 1) (Eq. 1.5) passes infinity:")
+    assert far.label == "g(v) reaches 1.1"          # the largest g, 9/10 + 1/5
     _, fine = pair(1 + R(1, 10) * sympy.cos(V))
     assert fine == []
 
