@@ -181,10 +181,6 @@ def run_cad(args: argparse.Namespace) -> int:
     stages: dict[str, float] = {}
     with Progress(sys.stderr.isatty() and args.format == "text",
                   len(STAGES) + (1 if args.output else 0)) as shown:
-        if args.output:
-            problem = _output_problem(args.output)
-            if problem:
-                return usage("cad", problem)
         # the spec first: its errors come in a second, not after build123d's five
         shown("compiling", 0)
         model, train, status = _load(args, shown)
@@ -197,6 +193,10 @@ def run_cad(args: argparse.Namespace) -> int:
             _render([missing], args)
             return _refusal(args, EXIT_USAGE)
         stages["loading build123d"] = time.perf_counter() - compiled
+        if args.output:
+            problem = _output_problem(args.output)   # the export formats need build123d
+            if problem:
+                return usage("cad", problem)
         from gearlang.cad.solids.assembly import build_parts
         from gearlang.cad.checks.refusals import CadTooSlow, deadline, too_slow
         shown("laying out")
