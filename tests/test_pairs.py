@@ -401,15 +401,26 @@ def test_internal_interference_help_names_the_fewest_ring_teeth_that_clear(z1, z
 
 
 
-def test_a_four_tooth_difference_fouls_both_ways():
-    """30 teeth in 34: far inside KHK's internal-gear limits at 20 deg full depth, the tips
-    foul as the pinion leaves the mesh (trochoid) and it cannot be slid in radially
-    (trimming); 30 in 50 clears both (and the help's scan says 47 is the least)."""
-    _, tight = pair_of(gear("p", 30), gear("r", 34, kind=GearKind.INTERNAL), kind=MeshKind.INTERNAL)
+def test_a_six_tooth_difference_fouls_both_ways():
+    """30 teeth in 36: inside KHK's internal-gear limits at 20 deg full depth, the tips foul
+    as the pinion leaves the mesh (trochoid) and it cannot be slid in radially (trimming);
+    30 in 50 clears both (and the help's scan says 47 is the least)."""
+    _, tight = pair_of(gear("p", 30), gear("r", 36, kind=GearKind.INTERNAL), kind=MeshKind.INTERNAL)
     (d,) = [d for d in tight if d.code == "internal-interference"]
     assert [n.split(":")[0] for n in d.notes] == ["trochoid interference", "trimming interference"]
     _, wide = pair_of(gear("p", 30), gear("r", 50, kind=GearKind.INTERNAL), kind=MeshKind.INTERNAL)
     assert "internal-interference" not in codes(wide)
+
+
+@pytest.mark.parametrize("z1, z2", [(50, 51), (40, 42), (33, 35)])
+def test_a_ring_one_or_two_teeth_larger_is_interference(z1, z2):
+    """They passed with a warning only: at module 2 and no shift a = (z2 - z1) mm, r_a1 =
+    z1 + 2 mm, r_a2 = z2 - 2 mm, so r_a1 - a = z1 + 2 - (z2 - z1) >= r_a2 for z2 - z1 <= 2:
+    the pinion's tips reach the ring's tips opposite the mesh, where KHK's trochoid and
+    trimming conditions have no solution."""
+    _, diags = pair_of(gear("p", z1), gear("r", z2, kind=GearKind.INTERNAL), kind=MeshKind.INTERNAL)
+    (d,) = [d for d in diags if d.code == "internal-interference"]
+    assert d.severity.value == "error" and "opposite the mesh" in d.notes[0]
 
 
 def test_pitch_line_speed_from_a_drive():

@@ -13,8 +13,15 @@ from gearlang.analysis.geometry.involute import ToothGeometry, num
 def fouling(z1: float, z2: float, ra1: float, ra2: float, aa1: float, aa2: float, a: float,
              aw: float) -> list[str]:
     """KHK's trochoid and trimming interference of an internal pair (KHK Technical
-    Reference §4.3), by the tip circles r_a1, r_a2, their pressure angles and the centre a."""
+    Reference §4.3), by the tip circles r_a1, r_a2, their pressure angles and the centre a;
+    first whether the pinion's tip circle reaches the ring's opposite the mesh (a tooth
+    difference of 1 or 2), where those conditions have no solution and said nothing."""
     inv = lambda v: math.tan(v) - v  # noqa: E731
+    if ra1 - a >= ra2 * (1 - 1e-12):
+        # opposite the mesh the pinion's tips are r_a1 - a from the ring's axis: at or past
+        # the ring's tips there, and KHK's two conditions are outside their domain
+        return ["the pinion's tips reach the ring's tip circle opposite the mesh too "
+                "(r_a1 - a >= r_a2): its teeth cannot pass the ring's"]
     reasons = []
     c1 = (ra2 ** 2 - ra1 ** 2 - a ** 2) / (2 * a * ra1)
     c2 = (a ** 2 + ra2 ** 2 - ra1 ** 2) / (2 * a * ra2)
