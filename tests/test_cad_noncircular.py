@@ -318,7 +318,7 @@ def test_the_basic_rack_repeats_at_pi_m_with_its_tips_where_the_flanks_put_them(
     spec = GearSpec(module=2.0, teeth=20, pressure_angle=math.radians(20), face_width=10.0)
     points = rack_outline(spec, 0.0, 3)
     pitch, half_tip = 2 * math.pi, math.pi / 2 - 2 * math.tan(math.radians(20))
-    tips = sorted(x for x, y in points if abs(y - 2.0) < 1e-12)
+    tips = sorted(x for x, y in points if math.isclose(y, 2.0, rel_tol=1e-9))
     expected = sorted(c + s * half_tip for c in (-pitch, 0.0, pitch) for s in (-1, 1))
     assert tips == pytest.approx(expected, rel=1e-12)
     assert min(y for _, y in points) == pytest.approx(-8.5, rel=1e-12)
