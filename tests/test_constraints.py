@@ -347,6 +347,28 @@ def test_fergusson_difference_not_a_multiple_of_the_planets():
     assert one(check_train(fergusson(nr2=54, n=2))[0], "fergusson-assembly").satisfied is True
 
 
+
+def test_three_rings_on_one_planet_name_the_ring_the_planets_cannot_share():
+    # Rings of 52, 54 and 58 teeth on one planet, 3 planets: 58 - 52 = 6 is a multiple of 3,
+    # 54 - 52 = 2 is not, so the middle ring is the one to change (Fig. 1.40, pairwise).
+    kit = TrainKit()
+    kit.gear("sun", 20).carrier("arm").gear("planet", 16, count=3)
+    kit.ring("r1", 52).ring("r2", 54).ring("r3", 58)
+    kit.revolute("sun", "arm", "r1", "r2", "r3").revolute("planet", base="arm")
+    kit.mesh("sun", "planet").mesh("planet", "r1").mesh("planet", "r2").mesh("planet", "r3")
+    train = kit.build()
+    results, diagnostics = check_train(train)
+    assert one(results, "fergusson-assembly").satisfied is False
+    diag = next(d for d in diagnostics if d.code == "fergusson-assembly")
+    assert "all three rings" in diag.message and "both" not in diag.message
+    labelled = " ".join(label.message for label in diag.labels)   # the primary span is r2's own
+    assert "`r1` has 52" in labelled and "`r3` has 58" in labelled and "`r2`" not in labelled
+    assert "from `r1`" in diag.label and "three rings'" in diag.notes[0]
+    assert diag.help.startswith("make each ring's tooth difference from `r1` a multiple")
+    # two rings keep the two-ring wording
+    two = next(d for d in check_train(fergusson(nr2=54))[1] if d.code == "fergusson-assembly")
+    assert "both rings" in two.message and "two rings'" in two.notes[0]
+
 def shifted(train, **shifts):
     gears = dict(train.gears)
     for name, x in shifts.items():

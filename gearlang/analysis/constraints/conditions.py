@@ -25,7 +25,7 @@ import sympy
 from gearlang.analysis.constraints.assembly import WAVE_LOBES, ConstraintResult, Context, coaxial, harmonic, rows
 from gearlang.analysis.constraints.clearance import clearance, most_planets
 from gearlang.analysis.constraints.spacing import (as_evenly_spaced, fergusson_split, placed_spacing,
-                                              planet_count, spacing, spacing_in_words, spacing_ok,
+                                              planet_count, rings_in_words, spacing, spacing_in_words, spacing_ok,
                                               twins)
 from gearlang.analysis.constraints.planet_sets import Cluster, find_clusters, harmonic_meshes
 from gearlang.diagnostics import Diagnostic, Label, error, warning
@@ -163,15 +163,21 @@ def _spacing_diagnostic(ctx: Context, cluster: Cluster, result: ConstraintResult
 def _fergusson_diagnostic(ctx: Context, cluster: Cluster, result: ConstraintResult) -> Diagnostic:
     n = planet_count(cluster, ctx)
     rings = [g for g in result.gears if g in ctx.train.gears and ctx.gear(g).kind is GearKind.INTERNAL]
-    primary = rings[-1] if rings else result.gears[0]
+    first = rings[0] if rings else result.gears[0]
+    # the ring whose tooth difference from the first ring the planets cannot share (Fig. 1.40)
+    off = [r for r in rings[1:] if n is not None and n.is_Integer
+           and ((ctx.teeth(r) - ctx.teeth(first)) / n).is_integer is False]
+    primary = off[0] if off else (rings[-1] if rings else result.gears[0])
+    which = "both rings" if len(rings) <= 2 else f"all {rings_in_words(len(rings))} rings"
+    fix = ("make the rings' tooth difference a multiple of the planet count" if len(rings) <= 2 else
+           f"make each ring's tooth difference from `{first}` a multiple of the planet count")
     return error("fergusson-assembly",
-                 f"{sympy.sstr(n)} identical planets cannot mesh both rings of `{cluster.carrier}`",
-                 ctx.tooth_span(primary), label="tooth difference is not a multiple of the planets",
+                 f"{sympy.sstr(n)} identical planets cannot mesh {which} of `{cluster.carrier}`",
+                 ctx.tooth_span(primary), label=f"tooth difference from `{first}` is not a multiple of the planets",
                  labels=_labels(ctx, result.gears, skip=primary) + (Label(ctx.count_span(cluster.bodies[0]),
                                                                           f"{sympy.sstr(n)} planets"),),
                  notes=(result.detail,),
-                 help="make the rings' tooth difference a multiple of the planet count "
-                      "(at most that many identical planets fit)")
+                 help=f"{fix} (at most that many identical planets fit)")
 
 
 def _clearance_diagnostic(ctx: Context, cluster: Cluster, result: ConstraintResult) -> Diagnostic:

@@ -12,8 +12,14 @@ from gearlang.analysis.constraints.assembly import (COUNT, ConstraintResult, Con
                                         integral)
 from gearlang.analysis.constraints.phasing import phase_rows, spacing_terms
 from gearlang.analysis.constraints.planet_sets import CentralMesh, Cluster
+from gearlang.model import GearKind
 
 Expr = sympy.Expr
+
+
+def rings_in_words(count: int) -> str:
+    """"two", "three", ... for the Fergusson notes (a planet meshes at least two rings)."""
+    return {3: "three", 4: "four", 5: "five"}.get(count, "two" if count <= 2 else str(count))
 
 
 def fergusson_split(ctx: Context, cluster: Cluster) -> tuple[list[str], list[str]]:
@@ -61,8 +67,9 @@ def spacing(ctx: Context, cluster: Cluster, meshes: list[str], code: str) -> Con
     exact = conjunction([integral(t) for t in terms]) if terms else sympy.true
     gears = tuple(dict.fromkeys(g for m in ctx.train.meshes if m.name in meshes for g in (m.a, m.b)))
     values = ", ".join(sympy.sstr(t) for t in terms)
-    what = ("the two rings' tooth phases on one planet must repeat at every planet "
-            "(seed Fig. 1.40)" if code == "fergusson-assembly" else
+    rings = sum(1 for g in gears if ctx.gear(g).kind is GearKind.INTERNAL)
+    what = (f"the {rings_in_words(rings)} rings' tooth phases on one planet must repeat at "
+            "every planet (seed Fig. 1.40)" if code == "fergusson-assembly" else
             f"{sympy.sstr(n)} evenly spaced planets must find whole teeth on every central gear")
     detail = f"{what}: {values} must be integer"
     equation = "Eq. 1.29 / Fig. 1.40" if code == "fergusson-assembly" else "Eq. 1.27-1.28"
