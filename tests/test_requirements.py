@@ -175,9 +175,9 @@ def test_named_check_passes_and_fails():
     failed = diag(result, "requirement-failed")
     assert (failed.message, failed.label) == ("requirement `planets_evenly_spaced` does not hold",
                                               "this check fails")
-    # labelled where the failed condition's teeth are written: the sun's `teeth = Ns` first
-    assert failed.labels and {label.message for label in failed.labels} == {"involved here"}
-    assert failed.labels[0].span.text == "Ns"
+    # labelled, by name, where each gear of the failed condition has its teeth written
+    assert [(label.span.text, label.message) for label in failed.labels] == [
+        ("Ns", "`sun`"), ("21", "`planet`"), ("Ns + 42", "`annulus`")]
 
 
 def test_no_undercut():
@@ -186,6 +186,8 @@ def test_no_undercut():
     assert train.requirements[0].satisfied is True
     result, train, codes = run(planetary_spec("require no_undercut(sun)", ns="12"))
     assert train.requirements[0].satisfied is False
+    failed = diag(result, "requirement-failed")
+    assert [(label.span.text, label.message) for label in failed.labels] == [("Ns", "`sun` is undercut")]
 
 
 # ---------------------------------------------------------------- unknown names, missing analyses

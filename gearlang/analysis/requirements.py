@@ -390,7 +390,15 @@ def _compare(requirement: Requirement, train: Train, analysis: Any) -> tuple[Req
     return result, []
 
 
-def _undercut(train: Train, analysis: Any, names: tuple[str, ...]) -> tuple[bool | None, str, tuple[Span, ...]]:
+def _first_per_span(labels: list[Label]) -> tuple[Label, ...]:
+    """One label a place: a gear in two failed conditions is labelled once, where first met."""
+    kept: dict[Span | None, Label] = {}
+    for label in labels:
+        kept.setdefault(label.span, label)
+    return tuple(kept.values())
+
+
+def _undercut(train: Train, analysis: Any, names: tuple[str, ...]) -> tuple[bool | None, str, list[Label]]:
     pairs = _pairs(train, analysis)
     if not pairs:
         raise Unavailable("no pair geometry (gears need a module and tooth counts)")
@@ -413,11 +421,11 @@ def _undercut(train: Train, analysis: Any, names: tuple[str, ...]) -> tuple[bool
                 worst.append(gear)
             elif positive is None:
                 undecided = True
-    spans = tuple(train.gears[g].attribute_spans.get("teeth", train.gears[g].span)
-                  for g in dict.fromkeys(worst) if g in train.gears)
+    named = [Label(train.gears[g].attribute_spans.get("teeth", train.gears[g].span), f"`{g}` is undercut")
+             for g in dict.fromkeys(worst) if g in train.gears]
     if worst:
-        return False, "undercut: " + ", ".join(f"`{g}`" for g in dict.fromkeys(worst)), spans
-    return (None if undecided else True), "no gear is undercut", spans
+        return False, "undercut: " + ", ".join(f"`{g}`" for g in dict.fromkeys(worst)), named
+    return (None if undecided else True), "no gear is undercut", named
 
 
 def _check(requirement: Requirement, train: Train, analysis: Any) -> tuple[RequirementResult | None, list[Diagnostic]]:
@@ -428,10 +436,10 @@ def _check(requirement: Requirement, train: Train, analysis: Any) -> tuple[Requi
                             label="not a known check",
                             help=did_you_mean(name, CHECKS) or "checks: " + ", ".join(CHECKS))]
     names = requirement.check_args
-    labels: tuple[Span, ...]
+    named: list[Label]
     if name == "no_undercut":
         try:
-            satisfied, detail, labels = _undercut(train, analysis, names)
+            satisfied, detail, named = _undercut(train, analysis, names)
         except Unavailable as exc:
             return (RequirementResult(text, "check", None, None, None, None, None, str(exc), requirement.span),
                     [warning("requirement-unavailable", f"cannot evaluate `{text}`: {exc}", requirement.span,
@@ -449,13 +457,14 @@ def _check(requirement: Requirement, train: Train, analysis: Any) -> tuple[Requi
             detail = "nothing to check: no " + " / ".join(codes) + " condition applies to this train"
         else:
             detail = "; ".join(f"{r.code}: {r.detail}" for r in (failed or open_ or found))
-        labels = tuple(s for r in failed for s in r.spans[:2])
+        # every gear of each failed condition, named (the spans follow `gears` in order)
+        named = [Label(s, f"`{g}`") for r in failed for g, s in zip(r.gears, r.spans)]
     result = RequirementResult(text, "check", satisfied, None, None, None, satisfied, detail,
                                requirement.span)
     if satisfied is False:
         return result, [error("requirement-failed", f"requirement `{text}` does not hold", requirement.span,
                               label="this check fails",
-                              labels=tuple(Label(s, "involved here") for s in dict.fromkeys(labels)),
+                              labels=_first_per_span(named),
                               notes=(detail,), help="see the diagnostics above for the fix")]
     if satisfied is None:
         return result, [warning("requirement-undecided", f"requirement `{text}` cannot be decided",
