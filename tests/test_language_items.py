@@ -108,6 +108,43 @@ def test_a_misspelt_keyword_gets_the_keyword() -> None:
     assert top.items[0].help == "did you mean `import`?"
 
 
+
+# another tool's word at a statement's start -> the keyword the language uses there
+SYNONYM_STATEMENTS = {
+    "fixed a -> frame": "join", "fixed a, frame": "join", "rigid a, frame": "join",
+    "weld a, frame": "join", "pinion p (teeth = 20)": "gear", "wheel w (teeth = 40)": "gear",
+    "annulus r (teeth = 72)": "ring", "internal r (teeth = 72)": "ring", "arm c": "carrier",
+    "hinge a -> frame": "revolute", "pivot a -> frame": "revolute", "slider r -> frame": "prismatic",
+}
+
+
+@pytest.mark.parametrize("statement", sorted(SYNONYM_STATEMENTS))
+def test_another_tools_word_for_a_keyword_names_the_keyword(statement: str) -> None:
+    keyword = SYNONYM_STATEMENTS[statement]
+    text = f"train t {{\n    ground frame\n    gear a (teeth = 20)\n    {statement}\n}}\n"
+    diagnostics = compile_text(text).diagnostics
+    assert codes(diagnostics) == ["unknown-keyword"]
+    d = diagnostics.items[0]
+    word = statement.split()[0]
+    assert d.message == f"`{word}` is not a keyword; here the language says `{keyword}`"
+    assert (d.span.line, d.span.column, d.span.text) == (4, 5, word)
+    suggested = d.help.split("write `", 1)[1].split("`", 1)[0]
+    assert suggested.split()[0] == keyword
+    # the suggestion, in the statement's place, compiles past the parser
+    fixed = text.replace(statement, suggested.replace("pinion", "p").replace("annulus", "r"))
+    assert not [c for c in codes(compile_text(fixed).diagnostics) if c in ("syntax-error", "unknown-keyword")]
+
+
+def test_the_same_words_stay_names_where_a_name_goes() -> None:
+    # `pinion`, `annulus`, `arm` and `slide` are ordinary gear names: nothing changes there
+    text = ("train t {\n    module 2mm\n    ground frame\n    gear pinion (teeth = 20)\n"
+            "    gear wheel (teeth = 40)\n    carrier arm\n    revolute pinion, wheel, arm -> frame\n"
+            "    mesh pinion -- wheel\n}\n")
+    assert "unknown-keyword" not in codes(compile_text(text).diagnostics)
+    # a word that is no keyword's synonym keeps the plain syntax error
+    other = compile_text("train t {\n    ground frame\n    zorble a -> frame\n}\n").diagnostics
+    assert codes(other) == ["syntax-error"]
+
 def test_a_misspelt_import_gets_the_nearest_path() -> None:
     diagnostics = compile_text("import std.planetary.simple_planetry\ntrain t { ground frame }\n"
                                ).diagnostics

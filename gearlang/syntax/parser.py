@@ -256,8 +256,41 @@ def _misspelt_keyword(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | 
                  label="a keyword is expected here", help=hint)
 
 
+# the textbook's and other tools' words for what the language spells with another keyword:
+# word -> (the keyword, the help; its code compiles in a train)
+_SYNONYMS: dict[str, tuple[str, str]] = {
+    **dict.fromkeys(("fixed", "rigid", "weld", "welded", "attach", "fix"), (
+        "join", "a fixed (rigid) joint is `join`: write `join a, frame` (the members joined "
+                "turn and slide as one; `join A, B, C` joins more)")),
+    **dict.fromkeys(("pinion", "wheel", "spur", "helical", "cog"), (
+        "gear", "a pinion or wheel is a `gear`: write `gear pinion (teeth = 20)`")),
+    **dict.fromkeys(("annulus", "internal", "annular"), (
+        "ring", "an internal gear is a `ring`: write `ring annulus (teeth = 72)`")),
+    **dict.fromkeys(("arm", "spider", "cage", "planet_carrier"), (
+        "carrier", "a planet carrier (arm) is a `carrier`: write `carrier arm`")),
+    **dict.fromkeys(("hinge", "pivot", "pin", "bearing", "rotary"), (
+        "revolute", "a turning joint is `revolute`: write `revolute a -> frame`")),
+    **dict.fromkeys(("slider", "slide", "linear"), (
+        "prismatic", "a sliding joint is `prismatic`: write `prismatic r -> frame`")),
+}
+
+
+def _synonym(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | None:
+    """Another tool's word where the language has its own keyword (`fixed` for `join`,
+    `pinion` for `gear`): name the keyword, when it may stand there."""
+    token = getattr(exc, "token", None)
+    if not isinstance(exc, UnexpectedToken) or token is None or token.type != "NAME":
+        return None
+    keyword, help_text = _SYNONYMS.get(str(token), ("", ""))
+    if not keyword or keyword.upper() not in (getattr(exc, "accepts", None) or exc.expected or ()):
+        return None
+    span = source.span(token.start_pos or 0, token.end_pos or 0)
+    return error("unknown-keyword", f"`{token}` is not a keyword; here the language says `{keyword}`", span,
+                 label=f"write `{keyword}`", help=help_text)
+
+
 def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
-    misspelt = _misspelt_keyword(source, exc)
+    misspelt = _synonym(source, exc) or _misspelt_keyword(source, exc)
     if misspelt is not None:
         return misspelt
     code = None if isinstance(exc, UnexpectedCharacters) else _match_known_bad(exc)
