@@ -454,3 +454,40 @@ def test_free_teeth_on_more_than_six_meshes_say_there_are_no_mesh_powers() -> No
     (flow,) = bound.trains[0].circulating_power
     assert flow.g == sympy.Rational(59, 78)   # ring -> arm, sun held: N_r / (N_s + N_r) = 59/78 (Eq. 1.23)
     assert not [d for d in bound.diagnostics if d.code == "no-mesh-powers"]
+
+
+def test_a_mesh_outside_the_power_flow_is_named_in_the_notes():
+    """A rack driven from the sun's shaft is no part of Eq. 1.29-1.32's flow: the flow is
+    Fergusson's own (the figures of test_fergusson_one_planet_by_hand) and its notes name the
+    rack mesh, so no reader takes the rack's power for zero."""
+    kit = TrainKit()
+    kit.compound("input", sun=18, pinion=20).carrier("arm").gear("planet", 27, count=3)
+    kit.ring("r1", 72).ring("r2", 75).rack("bar", 40)
+    kit.revolute("input", "arm", "r1", "r2").revolute("planet", base="arm").prismatic("bar")
+    kit.mesh("sun", "planet").mesh("planet", "r1").mesh("planet", "r2").mesh("pinion", "bar")
+    kit.analyze(["input"], ["r2"], ["r1"])
+    (flow,), _ = circulating_power(kit.build())
+    assert flow.g == sympy.Rational(1, 125) and flow.rolling_ratio == sympy.Rational(124, 5)
+    assert "pinion--bar" not in by_mesh(flow)
+    assert flow.notes == ("mesh `pinion--bar` is not part of the power analysis",)
+
+
+def test_a_block_that_asks_for_power_says_why_it_has_none():
+    """Fergusson's block with two outputs asks `tables ..., power`: Eq. 1.29-1.32 take one
+    input and one output, so the mesh powers are not made, and a note says so (they were
+    left out silently); the help's `output ring2` is that block's first output."""
+    from gearlang.analysis.api import analyze
+
+    text = (ROOT / "examples" / "seed" / "fergusson.gear").read_text(encoding="utf-8")
+    two = text.replace("        output ring2\n", "        outputs ring2, arm\n")
+    assert two != text
+    result = analyze(two)
+    (note_,) = [d for d in result.diagnostics if d.code == "no-mesh-powers"]
+    assert note_.message == "no mesh powers for `sun` -> `ring2`, `arm`: needs one input and one output"
+    assert note_.help.endswith("`output ring2`")
+    assert not result.trains[0].circulating_power
+    # not asked (no `power` in its tables): nothing is said
+    quiet = analyze(two.replace("tables speed, torque, power", "tables speed, torque"))
+    assert "no-mesh-powers" not in [d.code for d in quiet.diagnostics]
+    # one input and one output: the flow is there and nothing is said
+    assert "no-mesh-powers" not in [d.code for d in analyze(text).diagnostics]

@@ -351,16 +351,34 @@ def circulating_power(train: Train, analysis: Any = None) -> tuple[list[PowerFlo
         for state in states:
             flow, why = _flow(train, block, state)
             if flow is None:
-                if why is not None and FREE_TEETH in why:   # said, not silently left out
-                    diagnostics.append(note(
-                        "no-mesh-powers", f"no mesh powers for `{block.inputs[0]}` -> `{block.outputs[0]}`: {why}",
-                        block.span, help="give the tooth-count params values, e.g. `param Ns = 30`"))
+                # said, not silently left out: free teeth always, the rest when `tables` asks
+                if why is not None and (FREE_TEETH in why or "power" in block.tables):
+                    diagnostics.append(_no_mesh_powers(block, why))
                 continue
             flows.append(flow)
             worst = _worst(flow)
             if worst is not None:
                 diagnostics.append(worst_note(flow, worst, block))
     return flows, diagnostics
+
+
+def _no_mesh_powers(block: Analysis, why: str) -> Diagnostic:
+    """Why a block's mesh powers (Eq. 1.29-1.32) are not given, with what would give them."""
+    first = (", ".join(f"`{b}`" for b in block.inputs) + " -> " + ", ".join(f"`{b}`" for b in block.outputs)
+             if block.inputs and block.outputs else "this block")
+    if FREE_TEETH in why:
+        help_line = "give the tooth-count params values, e.g. `param Ns = 30`"
+    elif why.startswith("needs one input"):
+        help_line = (f"ask for the power flow in a block of one input and one output, e.g. "
+                     f"`output {block.outputs[0]}`" if block.outputs else "name one input and one output")
+    elif "not geared" in why:
+        help_line = ("the flow follows spur, helical and internal meshes only: choose an input and "
+                     "an output that carry such meshes")
+    elif "1-dof" in why:
+        help_line = "hold members until one freedom is left, or give one input per freedom"
+    else:
+        help_line = "check the held members: the output's reaction must balance the input torque"
+    return note("no-mesh-powers", f"no mesh powers for {first}: {why}", block.span, help=help_line)
 
 
 def _worst(flow: PowerFlow) -> tuple[MeshPower, str, Expr] | None:
