@@ -93,3 +93,28 @@ def test_a_worm_drives_its_wheel_at_z1_over_z2_with_the_worm_efficiency() -> Non
     assert sympy.sympify(data["ideal_output_torque"]["exact"]) == -40
     assert abs(data["output_torque"]["float"] + 40 * eta) <= 1e-12 * 40 * eta
     assert abs(data["efficiency"]["float"] - eta) <= 1e-12 * eta
+
+
+def test_the_efficiency_json_has_the_fields_docs_json_lists() -> None:
+    """The efficiency objects' keys are exactly the ones docs/json.md lists for them, and
+    name the block they answer (train `t`, its first block, a -> b)."""
+    import re
+    from pathlib import Path
+
+    docs = (Path(__file__).resolve().parents[1] / "docs" / "json.md").read_text(encoding="utf-8")
+    row = next(line for line in docs.splitlines() if line.startswith("| `efficiency` |"))
+    listed = re.search(r"`\{([^}]*)\}`", row).group(1)   # the first `{...}` is the object's own
+    result = analyze("""
+train t {
+    module 2mm
+    ground frame
+    gear a (teeth = 20); gear b (teeth = 40)
+    revolute a, b -> frame
+    mesh a -- b (efficiency = 0.98)
+    analyze { input a  output b }
+}
+""")
+    (efficiency,) = result.trains[0].efficiency
+    data = efficiency.to_json()
+    assert sorted(data) == sorted(k.strip() for k in listed.split(","))
+    assert (data["train"], data["block"], data["input"], data["output"], data["per_unit"]) == ("t", 1, "a", "b", True)
