@@ -180,6 +180,41 @@ def test_named_check_passes_and_fails():
         ("Ns", "`sun`"), ("21", "`planet`"), ("Ns + 42", "`annulus`")]
 
 
+
+PLACED = """train t {
+    module 2mm
+    ground frame
+    gear sun (teeth = 30)
+    carrier arm
+    gear p1 (teeth = 21)
+    gear p2 (teeth = 21)
+    gear p3 (teeth = 21)
+    ring annulus (teeth = 72)
+    revolute sun, arm, annulus -> frame
+    revolute p1 -> arm at (51mm, 0mm)
+    revolute p2 -> arm at (0mm, 51mm)
+    revolute p3 -> arm at (-51mm, 0mm)
+    mesh sun -- p1
+    mesh sun -- p2
+    mesh sun -- p3
+    mesh p1 -- annulus
+    mesh p2 -- annulus
+    mesh p3 -- annulus
+    analyze { input sun  output arm  held annulus }
+    require planets_evenly_spaced
+}
+"""
+
+
+def test_placed_planets_that_miss_the_teeth_are_labelled_where_they_are_placed():
+    # p2 at 90 deg: 90/360 (30 + 72) = 25.5 tooth phases, not whole (Eq. 1.27-1.28); the
+    # failed condition's places are the planets' declarations, not gears' teeth
+    result, train, codes = run(PLACED)
+    assert train.requirements[0].satisfied is False and "planet-spacing" in codes
+    failed = diag(result, "requirement-failed")
+    assert [(label.span.text, label.message) for label in failed.labels] == [
+        ("p1", "involved here"), ("p2", "involved here"), ("p3", "involved here")]
+
 def test_no_undercut():
     # ISO 53 at 20 deg: z_min = 2/sin^2(20deg) = 17.1, so a 12-tooth sun is undercut.
     _, train, _ = run(planetary_spec("require no_undercut"))

@@ -390,6 +390,12 @@ def _compare(requirement: Requirement, train: Train, analysis: Any) -> tuple[Req
     return result, []
 
 
+def _teeth_span(train: Train, gear: str) -> Span:
+    """Where the gear's teeth are written (its declaration without `teeth =`)."""
+    declared = train.gears[gear]
+    return declared.attribute_spans.get("teeth", declared.span)
+
+
 def _first_per_span(labels: list[Label]) -> tuple[Label, ...]:
     """One label a place: a gear in two failed conditions is labelled once, where first met."""
     kept: dict[Span | None, Label] = {}
@@ -421,7 +427,7 @@ def _undercut(train: Train, analysis: Any, names: tuple[str, ...]) -> tuple[bool
                 worst.append(gear)
             elif positive is None:
                 undecided = True
-    named = [Label(train.gears[g].attribute_spans.get("teeth", train.gears[g].span), f"`{g}` is undercut")
+    named = [Label(_teeth_span(train, g), f"`{g}` is undercut")
              for g in dict.fromkeys(worst) if g in train.gears]
     if worst:
         return False, "undercut: " + ", ".join(f"`{g}`" for g in dict.fromkeys(worst)), named
@@ -457,8 +463,9 @@ def _check(requirement: Requirement, train: Train, analysis: Any) -> tuple[Requi
             detail = "nothing to check: no " + " / ".join(codes) + " condition applies to this train"
         else:
             detail = "; ".join(f"{r.code}: {r.detail}" for r in (failed or open_ or found))
-        # every gear of each failed condition, named (the spans follow `gears` in order)
-        named = [Label(s, f"`{g}`") for r in failed for g, s in zip(r.gears, r.spans)]
+        # every place each failed condition points at, named where it is a gear's teeth
+        named = [Label(s, f"`{g}`" if g in train.gears and s == _teeth_span(train, g) else "involved here")
+                 for r in failed for g, s in zip(r.gears, r.spans)]
     result = RequirementResult(text, "check", satisfied, None, None, None, satisfied, detail,
                                requirement.span)
     if satisfied is False:
