@@ -4,6 +4,7 @@ pair geometry); expected values derived by hand in each test."""
 from __future__ import annotations
 
 import dataclasses
+import math
 from fractions import Fraction
 
 import pytest
@@ -214,6 +215,13 @@ def test_placed_planets_that_miss_the_teeth_are_labelled_where_they_are_placed()
     failed = diag(result, "requirement-failed")
     assert [(label.span.text, label.message) for label in failed.labels] == [
         ("p1", "involved here"), ("p2", "involved here"), ("p3", "involved here")]
+    # the help gives the nearest good angles for p2: 25 and 26 phases of 360/102 deg
+    spacing_help = diag(result, "planet-spacing").help
+    assert spacing_help == (f"move `p2` to {25 * 360 / 102:.6g} deg or {26 * 360 / 102:.6g} deg (whole "
+                            f"multiples of 360/(30 + 72) = {360 / 102:.6g} deg from `p1`)")
+    moved = PLACED.replace("at (0mm, 51mm)", "at (%.12fmm, %.12fmm)" % (
+        51 * math.cos(math.radians(25 * 360 / 102)), 51 * math.sin(math.radians(25 * 360 / 102))))
+    assert run(moved)[1].requirements[0].satisfied is True
 
 def test_no_undercut():
     # ISO 53 at 20 deg: z_min = 2/sin^2(20deg) = 17.1, so a 12-tooth sun is undercut.

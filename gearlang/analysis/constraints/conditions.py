@@ -56,7 +56,7 @@ def check_train(train: Train, analysis: object = None) -> tuple[list[ConstraintR
                     "planet-spacing", "the planets' stated positions miss the central gears' teeth",
                     placed.spans[0], label="placed here", notes=(placed.detail,),
                     labels=tuple(Label(s, "placed here") for s in placed.spans[1:]),
-                    help="space them by multiples of 360/(N_s + N_r) degrees (a simple planet)"))
+                    help=placed.hint or "space them by multiples of 360/(N_s + N_r) degrees (a simple planet)"))
         else:  # no positions: the geometry spaces them evenly
             clusters.append(as_evenly_spaced(group))
             synthetic.add(len(clusters) - 1)

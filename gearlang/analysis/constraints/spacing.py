@@ -132,7 +132,33 @@ def placed_spacing(ctx: Context, group: Sequence[Cluster]) -> ConstraintResult |
     ok = sympy.true if not bad else sympy.false
     gears = tuple(dict.fromkeys(g for c in group for m in c.meshes for g in (m.a, m.b)))
     return ConstraintResult("planet-spacing", sympy.Symbol("placed"), ok, not bad, detail, gears,
-                            tuple(ctx.count_span(c.bodies[0]) for c in group), "Eq. 1.27-1.28")
+                            tuple(ctx.count_span(c.bodies[0]) for c in group), "Eq. 1.27-1.28",
+                            hint=_placed_hint(ctx, group, angles, bad))
+
+
+def _placed_hint(ctx: Context, group: Sequence[Cluster], angles: list[float], bad: list[str]) -> str:
+    """For simple planets between one sun and one ring: the angles nearest each misplaced
+    planet that are whole multiples of 360/(N_s + N_r) from the first (Eq. 1.27)."""
+    first = group[0]
+    suns = [cm.central_gear for cm in first.central if not cm.internal]
+    rings = [cm.central_gear for cm in first.central if cm.internal]
+    if not bad or first.inner or len(suns) != 1 or len(rings) != 1:
+        return ""
+    total = ctx.teeth(suns[0]) + ctx.teeth(rings[0])
+    if not (total.is_Integer and total > 0):
+        return ""
+    step = 360 / int(total)
+    moves = []
+    for cluster, angle in zip(group[1:], angles[1:]):
+        body = cluster.bodies[0]
+        if body not in bad:
+            continue
+        turn = ((angle - angles[0]) * 360) % 360
+        below = math.floor(turn / step) * step
+        options = " or ".join(f"{(a + angles[0] * 360) % 360:.6g} deg" for a in (below, below + step))
+        moves.append(f"move `{body}` to {options}")
+    return (", ".join(moves) + f" (whole multiples of 360/({sympy.sstr(ctx.teeth(suns[0]))} + "
+            f"{sympy.sstr(ctx.teeth(rings[0]))}) = {step:.6g} deg from `{first.bodies[0]}`)")
 
 
 def as_evenly_spaced(group: Sequence[Cluster]) -> Cluster:
