@@ -88,6 +88,7 @@ TESTS: dict[str, list[str]] = {
     "analysis.noncircular": ["tests/test_noncircular.py"],
     "analysis.noncircular.compound": ["tests/test_compound_cases.py", "tests/test_noncircular.py"],
     "analysis.power": ["tests/test_power.py"],
+    "analysis.measures": ["tests/test_requirements_cases.py", "tests/test_requirements.py"],
     "analysis.requirement_hints": ["tests/test_requirements_cases.py"],
     "analysis.requirements": ["tests/test_mutants_requirements.py", "tests/test_requirements_cases.py",
                               "tests/test_requirements.py"],

@@ -1,7 +1,7 @@
 """`require` statements: measure, compare, report (the spec's own acceptance tests).
 
-A comparison reads a measure from the analysis (g, i, mobility, contact ratio, centre
-distance, speed, torque, power) or a plain expression, and compares it exactly with the
+A comparison reads a measure from the analysis (measures.py: g, i, mobility, contact ratio,
+centre distance, speed, torque, power) or a plain expression, and compares it exactly with the
 bound: `==`/`!=` within `+- tol` (`+- tol%` is tol/100 of |bound|), `<`/`<=` allowing `tol`
 above, `>`/`>=` `tol` below. A named check reads the constraint room's results or the pair
 geometry (`no_undercut`). Failures are `requirement-failed` errors (requirement_hints.py
@@ -12,14 +12,13 @@ names a ratio/reduction or sign slip); what cannot be decided (free params) is a
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import sympy
 
+from gearlang.analysis.measures import READERS, Unavailable, read_constraints, read_pairs
 from gearlang.analysis.requirement_hints import failed_help
-from gearlang.analysis.result import KinematicsError
 from gearlang.diagnostics import Diagnostic, Label, did_you_mean, error, warning
 from gearlang.model import CHECK_NAMES, MEASURE_NAMES, Measure, Requirement, Train
 from gearlang.source import Span
@@ -39,15 +38,6 @@ CHECKS: dict[str, tuple[str, ...]] = {
 }
 MEASURES = MEASURE_NAMES
 assert set(CHECKS) == set(CHECK_NAMES), "the model's vocabulary and the checks' meanings differ"
-
-
-class Unavailable(Exception):
-    """The measure needs an analysis that did not run, or the mechanism cannot answer."""
-
-    def __init__(self, message: str, severity: str = "warning", help: str | None = None):
-        super().__init__(message)
-        self.severity = severity
-        self.help = help
 
 
 @dataclass(frozen=True)
@@ -89,168 +79,6 @@ class RequirementResult:
         if self.instance:
             data["instance"] = self.instance
         return data
-
-
-# ---------------------------------------------------------------- measures
-
-def _bodies(measure: Measure, count: int) -> tuple[str, ...]:
-    if len(measure.args) != count:
-        raise Unavailable(f"`{measure.function}` takes {count} member name(s), "
-                          f"got {len(measure.args)}", "error")
-    return measure.args
-
-
-def _ratio(measure: Measure, train: Train, analysis: Any, reduction: bool) -> Expr:
-    a, b = _bodies(measure, 2)
-    if analysis is None:
-        raise Unavailable("the kinematics did not run for this train")
-    held = measure.option("held", ()) or measure.option("hold", ())
-    held = (held,) if isinstance(held, str) else tuple(str(h) for h in held)
-    state = measure.option("state")
-    state = None if state is None else str(state)
-    ratio = _asked(analysis, a, b, held, state)
-    try:
-        ratio = ratio or analysis.ratio(a, b, held=held, state=state)
-    except KinematicsError as exc:  # wrong mobility, unknown member, a locked state
-        raise Unavailable(f"cannot measure `{measure.function}`: {exc}", "error") from exc
-    value = ratio.i if reduction else ratio.g
-    if value is None:
-        raise Unavailable(f"`{b}` stands still: the reduction is infinite", "error")
-    return value
-
-
-def _asked(analysis: Any, input: str, output: str, held: tuple[str, ...], state: str | None) -> Any:
-    """The ratio a block asked with the very same input, output, held and state, else None."""
-    question = (input, output, held, state)
-    return next((r for r in getattr(analysis, "ratios", None) or ()
-                 if (r.input, r.output, tuple(r.held), r.state) == question), None)
-
-
-def _pair(measure: Measure, train: Train, analysis: Any) -> Any:
-    a, b = _bodies(measure, 2)
-    for pair in _pairs(train, analysis):
-        if {getattr(pair, "a", None), getattr(pair, "b", None)} == {a, b}:
-            return pair
-    raise Unavailable(f"no pair geometry for `{a} -- {b}` (needs a declared mesh with a module "
-                      "and tooth counts)", help="give the gears a tooth size: `module 2mm` on the train")
-
-
-def _contact_ratio(measure: Measure, train: Train, analysis: Any) -> Expr:
-    pair = _pair(measure, train, analysis)
-    exact = pair.exact("contact_ratio_total") if hasattr(pair, "exact") else None
-    if exact is not None:
-        return exact
-    value = getattr(pair, "contact_ratio", None)
-    if value is None:
-        raise Unavailable(f"the contact ratio of `{pair.name}` is unknown (module or tooth system missing)",
-                          help="give the gears a tooth size: `module 2mm` on the train")
-    return sympy.Float(value)
-
-
-def _center_distance(measure: Measure, train: Train, analysis: Any) -> Expr:
-    value = getattr(_pair(measure, train, analysis), "center_distance", None)
-    if value is None:
-        raise Unavailable("the centre distance is unknown (no module given)",
-                          help="give the gears a tooth size: `module 2mm` on the train")
-    return value
-
-
-def _motion(field_name: str) -> Callable[[Measure, Train, Any], Expr]:
-    """`speed(B)`, `torque(B)`, `power(B)` from the drives. Each `analyze` block (and each
-    of its states) is its own question: `block = K` (1-based) and `state = S` choose one;
-    without them the blocks that drive the train must agree on the value, else the
-    measure is ambiguous (an error that names them)."""
-    def read(measure: Measure, train: Train, analysis: Any) -> Expr:
-        (body,) = _bodies(measure, 1)
-        motions = getattr(analysis, "motions", None) or []
-        if not motions:
-            raise Unavailable(f"`{measure.function}` needs `drive` conditions in an `analyze` block",
-                              help="add e.g. `drive sun = 1500rpm, 20N*m` to the `analyze` block")
-        block, state = measure.option("block"), measure.option("state")
-        if block is not None and not any(m.block == block for m in motions):
-            raise Unavailable(f"no `analyze` block {block} with `drive` lines", "error")
-        found = [m for m in motions if (m.body == body or m.body.startswith(body + "["))
-                 and (block is None or m.block == block) and (state is None or m.state == str(state))]
-        if not found:
-            raise Unavailable(f"no {field_name} known for `{body}`"
-                              + (f" in state `{state}`" if state is not None else ""), "error")
-        values: dict[tuple[int | None, str | None], Any] = {}
-        for m in found:
-            values.setdefault((m.block, m.state), getattr(m, field_name))
-        if len(set(map(str, values.values()))) > 1:
-            asked = [(k, v) for k, v in values.items() if k[0] is not None]
-            where = ", ".join(f"block {b}" + (f" state `{s}`" if s else "") + f": {v}"
-                              for (b, s), v in asked)
-            (b, s), _ = asked[-1]
-            option = f"block = {b}" + (f", state = {s}" if s else "")
-            raise Unavailable(f"the `analyze` blocks give `{body}` different {field_name}s ({where})",
-                              "error", help=f"say which question: `{measure.function}({body}, {option})`")
-        value = next(iter(values.values()))
-        if value is None:
-            raise Unavailable(f"the drives do not fix the {field_name} of `{body}`", "error")
-        return value
-    return read
-
-
-def _mobility(kind: str) -> Callable[[Measure, Train, Any], Expr]:
-    def read(measure: Measure, train: Train, analysis: Any) -> Expr:
-        if analysis is None:
-            raise Unavailable("the kinematics did not run for this train")
-        return as_expr(getattr(analysis.mobility, kind))
-    return read
-
-
-def _circulating(measure: Measure, train: Train, analysis: Any) -> Expr:
-    flows = list(getattr(analysis, "circulating_power", None) or [])
-    if not flows:
-        from gearlang.analysis.power import circulating_power
-        flows, _ = circulating_power(train, analysis)
-    if not flows:
-        raise Unavailable("no circulating power: the train needs a moving carrier and an "
-                          "`analyze` block with one input and one output")
-    return flows[0].circulating_ratio
-
-
-def _teeth(measure: Measure, train: Train, analysis: Any) -> Expr:
-    """The teeth of a gear (or of a body's one gear), as the spec gives them."""
-    (name,) = _bodies(measure, 1)
-    gear = train.gears.get(name)
-    if gear is None:
-        on_body = [g for g in train.gears.values() if g.body == name]
-        if len(on_body) != 1:
-            raise Unavailable(f"`{name}` carries {len(on_body)} gears: name one", "error",
-                              help="name the gear, e.g. `teeth(" + (on_body[0].name if on_body else "sun") + ")`")
-        gear = on_body[0]
-    if gear.teeth is None:
-        raise Unavailable(f"`{gear.name}` has no tooth count", "error")
-    return gear.teeth
-
-
-READERS: dict[str, Callable[[Measure, Train, Any], Expr]] = {
-    "ratio": lambda m, t, a: _ratio(m, t, a, False), "g": lambda m, t, a: _ratio(m, t, a, False),
-    "reduction": lambda m, t, a: _ratio(m, t, a, True), "i": lambda m, t, a: _ratio(m, t, a, True),
-    "mobility": _mobility("effective"), "grubler": _mobility("grubler"),
-    "contact_ratio": _contact_ratio, "center_distance": _center_distance,
-    "speed": _motion("speed"), "torque": _motion("torque"), "power": _motion("power"),
-    "circulating_power": _circulating, "teeth": _teeth,
-}
-
-
-def _pairs(train: Train, analysis: Any) -> list[Any]:
-    """The pair geometry: the analysis' list, or computed here when that room ran later."""
-    pairs = list(getattr(analysis, "pairs", None) or [])
-    if not pairs and importlib.util.find_spec("gearlang.analysis.geometry.pairs") is not None:
-        from gearlang.analysis.geometry.pairs import analyze_pairs
-        pairs, _ = analyze_pairs(train, analysis)
-    return pairs
-
-
-def _constraints(train: Train, analysis: Any) -> list[Any]:
-    results = list(getattr(analysis, "constraints", None) or [])
-    if not results:
-        from gearlang.analysis.constraints.conditions import check_train
-        results, _ = check_train(train, analysis)
-    return results
 
 
 # ---------------------------------------------------------------- evaluation
@@ -405,7 +233,7 @@ def _first_per_span(labels: list[Label]) -> tuple[Label, ...]:
 
 
 def _undercut(train: Train, analysis: Any, names: tuple[str, ...]) -> tuple[bool | None, str, list[Label]]:
-    pairs = _pairs(train, analysis)
+    pairs = read_pairs(train, analysis)
     if not pairs:
         raise Unavailable("no pair geometry (gears need a module and tooth counts)")
     worst: list[str] = []
@@ -453,7 +281,7 @@ def _check(requirement: Requirement, train: Train, analysis: Any) -> tuple[Requi
     else:
         codes = CHECKS[name]
         scope = requirement.scope  # a check written in a component is about its instance
-        found = [r for r in _constraints(train, analysis) if r.code in codes
+        found = [r for r in read_constraints(train, analysis) if r.code in codes
                  and (not names or set(names) & set(r.gears))
                  and (not scope or any(g.startswith(scope) for g in r.gears))]
         failed = [r for r in found if r.satisfied is False]
