@@ -911,3 +911,38 @@ def test_axes_set_far_inside_the_reference_distance_jam_and_say_by_how_much():
     expected = -2 * e * (inv(alpha_op) - inv(alpha))
     assert f"{expected:.4g} mm tighter" in jam[0].message
     assert not any("not computed" in n for p in pairs for n in p.notes)
+
+
+PAIR_AT = """train t {{
+    module 2mm
+    ground frame
+    gear a (teeth = 20)
+    gear b (teeth = 40)
+    revolute a -> frame{a_at}
+    revolute b -> frame{b_at}
+    mesh a -- b{attrs}
+}}
+"""
+
+
+@pytest.mark.parametrize("a_at, b_at, attrs, where", [
+    ("", " at (0mm, 0mm)", "", "put both axes on one point"),       # was an internal error
+    (" at 60mm", " at 60mm", "", "put both axes on one point"),
+    ("", " at 50mm", "", "put the axes 50 mm apart"),
+    ("", "", " (center_distance = 50mm)", None),
+])
+def test_axes_too_close_say_how_far_apart_they_must_go(a_at: str, b_at: str, attrs: str, where: str | None) -> None:
+    # by hand: a_w = m (z1 + z2)/2 = 2 (20 + 40)/2 = 60 mm, unshifted
+    from gearlang.analysis.api import analyze
+
+    result = analyze(PAIR_AT.format(a_at=a_at, b_at=b_at, attrs=attrs))
+    codes = [d.code for d in result.diagnostics]
+    assert "internal-error" not in codes and "center-distance-too-small" in codes
+    (d,) = [d for d in result.diagnostics if d.code == "center-distance-too-small"]
+    if where is None:
+        assert d.help == "increase `center_distance` to 60mm (zero backlash), or reduce the profile shift"
+    else:
+        assert d.help == f"the joints' `at` positions {where}: place them 60 mm apart (zero backlash), " \
+                         "or reduce the profile shift"
+    fixed = PAIR_AT.format(a_at="", b_at=" at 60mm", attrs="")
+    assert "center-distance-too-small" not in [d.code for d in analyze(fixed).diagnostics]

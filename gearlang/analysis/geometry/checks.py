@@ -17,7 +17,7 @@ from typing import Any, Iterable
 import sympy
 
 from gearlang.analysis.geometry import involute as inv_
-from gearlang.analysis.geometry.axes import carrier_of
+from gearlang.analysis.geometry.axes import carrier_of, given_center_distance
 from gearlang.analysis.geometry.internal import fouling, more_ring_teeth
 from gearlang.analysis.geometry.involute import is_num, num
 from gearlang.analysis.geometry.quantities import PairGeometry
@@ -99,8 +99,7 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
         out.append(error(
             "center-distance-too-small",
             f"`{pair.name}` is set closer than its base circles allow",
-            pair.mesh.span, label="centre distance below r_b1 + r_b2",
-            help="increase `center_distance` or reduce the profile shift"))
+            pair.mesh.span, label="centre distance below r_b1 + r_b2", help=_too_close_help(train, pair)))
         return out
     out.extend(_backlash(pair))
     out.extend(_interference(pair, g1, g2))
@@ -108,6 +107,22 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
     out.extend(_face_width(pair, g1, g2))
     out.extend(_speed(train, pair, g1, analysis))
     return out
+
+
+def _too_close_help(train: Train, pair: PairGeometry) -> str:
+    """How far apart the axes must go: the zero-backlash a_w, from `center_distance` or
+    from the joints' `at` positions (which set it when the mesh does not)."""
+    need = pair.data.get("zero_backlash")
+    if need is None or not is_num(need):
+        return "increase `center_distance` or reduce the profile shift"
+    a_w = f"{num(need) * 1000:.6g} mm"
+    if pair.mesh.center_distance is not None:
+        return f"increase `center_distance` to {a_w.replace(' ', '')} (zero backlash), or reduce the profile shift"
+    given = given_center_distance(train, pair.mesh)
+    now = num(given) * 1000 if given is not None and is_num(given) else None
+    where = ("put both axes on one point" if now is not None and now <= 0 else
+             f"put the axes {now:.6g} mm apart" if now is not None else "put the axes too close")
+    return f"the joints' `at` positions {where}: place them {a_w} apart (zero backlash), or reduce the profile shift"
 
 
 def _undercut(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:

@@ -252,6 +252,8 @@ def working_pressure_angle(alpha_t: Expr, alpha_n: Expr, x_sum: Expr, z_sum: Exp
 @functools.lru_cache(maxsize=1024, typed=True)
 def operating_angle_at(center: Expr, reference_center: Expr, alpha_t: Expr) -> Expr:
     """a' with a' cos a' = a cos a_t = r_b1 +/- r_b2: the pressure angle at any centre distance."""
+    if is_num(center) and num(center) <= 0:   # the two axes coincide (or a negative distance)
+        raise ValueError("centre distance below the base-circle sum")
     ratio = reference_center * sympy.cos(alpha_t) / center
     if is_num(ratio) and not (0 < num(ratio) <= 1):
         raise ValueError("centre distance below the base-circle sum")
