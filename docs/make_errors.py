@@ -84,6 +84,12 @@ HAND_WRITTEN = {
         "    mesh sun -- planet\n    mesh planet -- annulus\n}",
         "joint the planets to their carrier (`revolute planet -> arm`), mesh or join the "
         "body, or remove it"),
+    "shaft-angle-ignored": (
+        "warning: a mesh of parallel axes (external, internal or rack: the kind given or inferred "
+        "from the gears) has a `shaft_angle`; it is not used. Intersecting axes are `kind = bevel`, "
+        "skew axes `kind = crossed`.",
+        "    mesh p -- w (shaft_angle = 90deg)      // warning[shaft-angle-ignored]",
+        "write `kind = bevel` (or `kind = crossed`) beside the `shaft_angle`, or drop the angle"),
     "unknown-name": None, "unknown-shift-element": None, "unknown-state": None,
 }
 

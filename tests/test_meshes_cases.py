@@ -130,3 +130,23 @@ def test_a_missing_or_misnamed_joint_gets_a_help_with_the_trains_own_names(joint
     fixed = text.replace("revolute sun, arm, annulus -> frame", "revolute sun, arm, annulus -> frame\n    "
                          "revolute planet -> arm").replace("-> ground", "-> frame")
     assert not errors(fixed)
+
+
+@pytest.mark.parametrize("angle", ["0deg", "180deg", "-90deg", "200deg"])
+def test_a_shaft_angle_outside_0_to_180_degrees_is_out_of_range(angle: str) -> None:
+    # was an internal error at 0 and 180 deg (r / sin(delta) with delta = 0), silent at -90
+    (d,) = errors(text_of(mesh=f"(kind = bevel, shaft_angle = {angle})"))
+    assert (d.code, d.span.text) == ("value-out-of-range", angle)
+    assert "`shaft_angle = 90deg`" in d.help
+
+
+def test_a_shaft_angle_on_parallel_axes_is_said_to_be_unused() -> None:
+    compilation = compile_text(text_of(mesh="(shaft_angle = 90deg)"))
+    assert not compilation.diagnostics.has_errors
+    (d,) = [d for d in compilation.diagnostics if d.code == "shaft-angle-ignored"]
+    assert d.message == "a `shaft_angle` on an external mesh is not used: its axes are parallel"
+    assert compilation.model.trains[0].meshes[0].shaft_angle is None
+    # with the kind it asks for, the angle is the bevel's and nothing is said
+    bevel = compile_text(text_of(mesh="(kind = bevel, shaft_angle = 60deg)"))
+    assert "shaft-angle-ignored" not in [d.code for d in bevel.diagnostics]
+    assert bevel.model.trains[0].meshes[0].shaft_angle == sympy.pi / 3

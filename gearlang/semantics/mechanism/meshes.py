@@ -5,7 +5,7 @@ from __future__ import annotations
 import sympy
 
 from gearlang import model as m
-from gearlang.diagnostics import Label, did_you_mean, error
+from gearlang.diagnostics import Label, did_you_mean, error, warning
 from gearlang.semantics.context import Context, Member
 from gearlang.semantics.mechanism.drafts import Accumulator, Reporting
 from gearlang.semantics.expressions import Evaluator, Value, expect_kind
@@ -101,7 +101,22 @@ def build_mesh(el: Reporting, ctx: Context, s: ast.MeshStmt, evaluate: Evaluator
     shaft_angle = None
     if "shaft_angle" in attrs:
         value = evaluate(attrs["shaft_angle"].value)  # type: ignore[arg-type]
-        if expect_kind(value, ("angle",), "`shaft_angle`", el.diagnostics, "shaft_angle = 90deg"):
+        if not expect_kind(value, ("angle",), "`shaft_angle`", el.diagnostics, "shaft_angle = 90deg"):
+            pass
+        elif value.expr.is_number and not (0 < value.expr < sympy.pi):
+            # the angle between the two axes (seed §1.10): 0 or 180 deg is a parallel pair
+            el.diagnostics.add(error(
+                "value-out-of-range", "`shaft_angle` lies strictly between 0 and 180 degrees", value.span,
+                label="the angle between the two gears' axes",
+                help="write e.g. `shaft_angle = 90deg`; parallel axes need no `shaft_angle` (drop it "
+                     "and the `kind`)"))
+        elif kind in (m.MeshKind.EXTERNAL, m.MeshKind.INTERNAL, m.MeshKind.RACK):
+            el.diagnostics.add(warning(
+                "shaft-angle-ignored", f"a `shaft_angle` on {'an' if kind.value[0] in 'aeiou' else 'a'} "
+                f"{kind.value} mesh is not used: its axes are parallel", attrs["shaft_angle"].span,
+                help="for intersecting axes write `kind = bevel`, for skew axes `kind = crossed`, "
+                     "beside the `shaft_angle`"))
+        else:
             shaft_angle = value.expr
     elif kind is m.MeshKind.BEVEL:
         shaft_angle = sympy.pi / 2
