@@ -946,3 +946,66 @@ def test_axes_too_close_say_how_far_apart_they_must_go(a_at: str, b_at: str, att
                          "or reduce the profile shift"
     fixed = PAIR_AT.format(a_at="", b_at=" at 60mm", attrs="")
     assert "center-distance-too-small" not in [d.code for d in analyze(fixed).diagnostics]
+
+
+SHIFTED = """train t {{
+    module 2mm
+    ground frame
+    gear a (teeth = 20, profile_shift = {xa})
+    gear b (teeth = 40, profile_shift = {xb})
+    revolute a -> frame
+    revolute b -> frame at {e}mm
+    mesh a -- b
+}}
+"""
+
+
+def _tip_thickness_mm(z: int, x: float, m: float = 2.0, alpha_deg: float = 20.0) -> float:
+    """s_at = d_a (s/d + inv a - inv a_a), s = m (pi/2 + 2 x tan a): worked here, spur, h_a* = 1."""
+    a = math.radians(alpha_deg)
+    r, r_a = z * m / 2, z * m / 2 + m * (1 + x)
+    a_a = math.acos(r * math.cos(a) / r_a)
+    s = m * (math.pi / 2 + 2 * x * math.tan(a))
+    return 2 * r_a * (s / (2 * r) + (math.tan(a) - a) - (math.tan(a_a) - a_a))
+
+
+def test_teeth_pointed_or_without_involute_are_an_error_not_a_crash() -> None:
+    from gearlang.analysis.api import analyze
+
+    # x = +3 on 20 teeth: pointed (s_at < 0 by hand); x = -3 on 40: r_a = 36 mm < r_b = 37.59 mm
+    assert _tip_thickness_mm(20, 3) < 0 and 40 + 2 * (1 - 3) < 40 * math.cos(math.radians(20))
+    result = analyze(SHIFTED.format(xa=3, xb=-3, e=60))
+    faults = {d.message.split("`")[1]: d for d in result.diagnostics if d.code == "tooth-tip-fault"}
+    assert "internal-error" not in [d.code for d in result.diagnostics] and set(faults) == {"a", "b"}
+    assert f"tip thickness {_tip_thickness_mm(20, 3):.3g}" in faults["a"].message
+    assert "lies inside its base circle" in faults["b"].message
+    # a sound shift has a positive tip thickness and no fault
+    assert _tip_thickness_mm(20, 0.5) > 0
+    assert "tooth-tip-fault" not in [d.code for d in analyze(SHIFTED.format(xa=0.5, xb=0, e=61)).diagnostics]
+
+
+def _needed_shift_sum(e: float) -> float:
+    """x1 + x2 = (z1 + z2)(inv a_w - inv a)/(2 tan a), cos a_w = a cos a / E (20/40, m = 2)."""
+    a = math.radians(20)
+    a_w = math.acos(60 * math.cos(a) / e)
+    return 60 * ((math.tan(a_w) - a_w) - (math.tan(a) - a)) / (2 * math.tan(a))
+
+
+def test_the_help_offers_a_shift_sum_only_where_one_can_work() -> None:
+    from gearlang.analysis.api import analyze
+
+    near = [d for d in analyze(SHIFTED.format(xa=0, xb=0, e=62)).diagnostics if d.code == "contact-ratio-too-low"]
+    assert near and near[0].help.startswith(f"shift the profiles so that x1 + x2 = {_needed_shift_sum(62):.4f}")
+    # 10 mm (5 modules) apart needs x1 + x2 = 7.13: no gear takes that, nor does repeating it help
+    assert _needed_shift_sum(70) > 7
+    for xa, xb in ((0, 0), (3.5669, 3.5669)):
+        far = [d for d in analyze(SHIFTED.format(xa=xa, xb=xb, e=70)).diagnostics
+               if d.code == "contact-ratio-too-low"]
+        assert far and far[0].help.startswith(
+            f"no profile shift makes this pair work 70 mm apart (x1 + x2 = {_needed_shift_sum(70):.4g} would "
+            "be needed): bring the axes near 60 mm"), far[0].help
+    # all of it on one gear: its tips are shortened past the base circle, and that is said
+    shortened = analyze(SHIFTED.format(xa=0, xb=7.1338, e=70)).diagnostics
+    assert "internal-error" not in [d.code for d in shortened]
+    (a_fault,) = [d for d in shortened if d.code == "tooth-tip-fault" and "`a`" in d.message]
+    assert "tips shortened by k" in a_fault.message and a_fault.help.startswith("bring the axes near 60 mm")

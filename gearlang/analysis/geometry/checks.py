@@ -17,11 +17,11 @@ from typing import Any, Iterable
 import sympy
 
 from gearlang.analysis.geometry import involute as inv_
-from gearlang.analysis.geometry.axes import carrier_of, given_center_distance
+from gearlang.analysis.geometry.axes import carrier_of
 from gearlang.analysis.geometry.internal import fouling, more_ring_teeth
 from gearlang.analysis.geometry.involute import is_num, num
 from gearlang.analysis.geometry.quantities import PairGeometry
-from gearlang.analysis.geometry.reverted import required_shift_sum
+from gearlang.analysis.geometry.reverted import shift_help, too_close_help
 from gearlang.analysis.geometry.tooth import signed_spiral
 from gearlang.exact import as_expr
 from gearlang.diagnostics import Diagnostic, Label, error, note, warning
@@ -95,11 +95,23 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
     if not pair.tooth:
         return out
     out.extend(_undercut(pair, g1, g2))
+    k, reference = pair.value("tip_shortening"), pair.value("reference_center_distance")
+    for name, why in (pair.data.get("tip_faults") or {}).items():
+        gear = g1 if name == g1.name else g2
+        fix = (f"bring the profile shift of `{name}` nearer 0 (share a shift sum between both gears), "
+               "or use more teeth")
+        if k and k > 1e-9 and reference:   # the tips were shortened for a large shift sum
+            why += f", its tips shortened by k = {k:.4g} m_n to keep the clearance at this centre distance"
+            fix = f"bring the axes near {reference * 1000:.6g} mm and the shift sum x1 + x2 nearer 0"
+        out.append(error("tooth-tip-fault", f"`{name}` cannot have the teeth its profile shift gives: {why}",
+                         _span(gear, "profile_shift"), label=f"profile shift of `{name}`", help=fix))
+    if pair.data.get("tip_faults"):
+        return out
     if pair.data.get("center_too_small"):
         out.append(error(
             "center-distance-too-small",
             f"`{pair.name}` is set closer than its base circles allow",
-            pair.mesh.span, label="centre distance below r_b1 + r_b2", help=_too_close_help(train, pair)))
+            pair.mesh.span, label="centre distance below r_b1 + r_b2", help=too_close_help(train, pair)))
         return out
     out.extend(_backlash(pair))
     out.extend(_interference(pair, g1, g2))
@@ -107,22 +119,6 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
     out.extend(_face_width(pair, g1, g2))
     out.extend(_speed(train, pair, g1, analysis))
     return out
-
-
-def _too_close_help(train: Train, pair: PairGeometry) -> str:
-    """How far apart the axes must go: the zero-backlash a_w, from `center_distance` or
-    from the joints' `at` positions (which set it when the mesh does not)."""
-    need = pair.data.get("zero_backlash")
-    if need is None or not is_num(need):
-        return "increase `center_distance` or reduce the profile shift"
-    a_w = f"{num(need) * 1000:.6g} mm"
-    if pair.mesh.center_distance is not None:
-        return f"increase `center_distance` to {a_w.replace(' ', '')} (zero backlash), or reduce the profile shift"
-    given = given_center_distance(train, pair.mesh)
-    now = num(given) * 1000 if given is not None and is_num(given) else None
-    where = ("put both axes on one point" if now is not None and now <= 0 else
-             f"put the axes {now:.6g} mm apart" if now is not None else "put the axes too close")
-    return f"the joints' `at` positions {where}: place them {a_w} apart (zero backlash), or reduce the profile shift"
 
 
 def _undercut(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
@@ -184,7 +180,7 @@ def _backlash(pair: PairGeometry) -> Iterable[Diagnostic]:
             pair.mesh.span, label="centre distance above the zero-backlash distance of an internal pair",
             notes=(zero, "an internal pair loses backlash as its axes move apart: the pinion's "
                          "teeth go deeper into the ring's spaces, which narrow outward"),
-            help=_shift_help(pair, "reduce `center_distance` to at most a_w, or raise the ring's "
+            help=shift_help(pair, "reduce `center_distance` to at most a_w, or raise the ring's "
                                    "profile shift"))
         return
     yield error(
@@ -192,19 +188,7 @@ def _backlash(pair: PairGeometry) -> Iterable[Diagnostic]:
         f"`{pair.name}` is set {(-j_t) * 1000:.4g} mm tighter than zero backlash: the teeth jam",
         pair.mesh.span, label="centre distance below the zero-backlash distance",
         notes=(zero,),
-        help=_shift_help(pair, "increase `center_distance` to at least a_w, or reduce the profile shifts"))
-
-
-def _shift_help(pair: PairGeometry, fallback: str) -> str:
-    """The profile-shift sum that makes the stated centre distance the zero-backlash one."""
-    center = pair.center_distance
-    need = required_shift_sum(pair, center) if center is not None else None
-    if need is None:
-        return fallback
-    which = "x2 - x1" if pair.kind is MeshKind.INTERNAL else "x1 + x2"
-    g1, g2 = pair.data["gear1"], pair.data["gear2"]
-    return (f"shift the profiles so that {which} = {need:.4f} (`{g1}`, `{g2}`: `profile_shift = ...`), "
-            f"or {fallback.split(', or ')[0]}")
+        help=shift_help(pair, "increase `center_distance` to at least a_w, or reduce the profile shifts"))
 
 
 def _interference(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
@@ -330,7 +314,7 @@ def _contact(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
                     f"`{pair.name}` has no path of contact (contact ratio {total:.3f}): the tips "
                     f"do not reach the mate's involute",
                     pair.mesh.span, label="less than one tooth pair in contact", notes=(detail,),
-                    help=_shift_help(pair, "use more teeth, a finer module, a longer addendum or a smaller "
+                    help=shift_help(pair, "use more teeth, a finer module, a longer addendum or a smaller "
                                            "pressure angle") if j_t and j_t > 1e-9 else
                     "use more teeth, a finer module, a longer addendum or a smaller pressure angle")
     elif total < CONTACT_WARN:

@@ -17,6 +17,7 @@ Conventions (ISO 21771 / KHK, stated once):
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -235,6 +236,24 @@ class NoZeroBacklash(ValueError):
     def __init__(self, least: float):
         super().__init__(f"no zero-backlash centre distance: the shift sum must exceed {least:.4f}")
         self.least = least
+
+
+def tip_fault(tooth: ToothGeometry) -> str | None:
+    """Why an external gear's tooth cannot be drawn as its tips say: the tip circle inside the
+    base circle (no involute), or teeth pointed below the tip circle, where the transverse
+    tip thickness s_at = d_a (s_t/d + inv a_t - inv a_at) <= 0, s_t = m_t (pi/2 + 2 x tan a_n),
+    cos a_at = r_b / r_a (ISO 21771). None when the tooth is sound or not numeric."""
+    if tooth.internal or not is_num(tooth.tip_radius, tooth.base_radius, tooth.x, tooth.alpha_t):
+        return None
+    r_a, r_b = num(tooth.tip_radius), num(tooth.base_radius)
+    if r_a <= r_b:
+        return f"its tip circle (r_a = {r_a * 1000:.4g} mm) lies inside its base circle (r_b = {r_b * 1000:.4g} mm)"
+    s_t = num(tooth.module_t) * (math.pi / 2 + 2 * num(tooth.x) * math.tan(num(tooth.alpha_n)))
+    a_at = math.acos(r_b / r_a)
+    s_at = 2 * r_a * (s_t / (2 * num(tooth.pitch_radius)) + num(inv(tooth.alpha_t)) - (math.tan(a_at) - a_at))
+    if s_at <= 0:
+        return f"its teeth come to a point below the tip circle (tip thickness {s_at * 1000:.4g} mm)"
+    return None
 
 
 @functools.lru_cache(maxsize=1024, typed=True)

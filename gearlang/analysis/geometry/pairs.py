@@ -175,6 +175,11 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
             pair.add("tip_shortening", "k", "tip shortening (x1 + x2) - (a_w - a)/m_n", k, "")
     add_circles(pair, g1.name, t1)
     add_circles(pair, g2.name, t2)
+    faults = {g.name: f for g, t in ((g1, t1), (g2, t2)) if (f := inv_.tip_fault(t)) is not None}
+    if faults:   # no path of contact to follow: the checks say why (tooth-tip-fault)
+        pair.data["tip_faults"] = faults
+        pair.add("center_distance", "E", "operating centre distance E = u_pi + u_po", center, "mm", "Eq. 1.5")
+        return
     pair.add("clearance", "c", "clearance (h_f* - h_a*) m_n", t1.clearance, "mm")
     pair.add("center_distance", "E", "operating centre distance E = u_pi + u_po", center, "mm", "Eq. 1.5")
     pair.add("operating_pressure_angle", "alpha_wt", "operating (working) transverse pressure angle",

@@ -11,6 +11,8 @@ the group needs the shift sum that puts its zero-backlash distance there:
 
 Unshifted groups without a stated centre distance are the constraints room's tooth-count
 coaxial check; this module reports only when profile shift or a stated distance is involved.
+It also words the help of a pair set too close or too far apart: the shift sum that reaches
+the distance, or, where none can, where to put the axes.
 """
 
 from __future__ import annotations
@@ -110,3 +112,43 @@ def check_shared_axes(train: Train, pairs: list[PairGeometry]) -> list[Diagnosti
                     p.mesh.span, label="shares both axes with another mesh", labels=labels,
                     help=help_line))
     return out
+
+
+SHIFT_REACH = 2.0
+"""The largest shift sum the help suggests (|x| beyond about 1 a gear points or undercuts)."""
+
+
+def shift_help(pair: PairGeometry, fallback: str) -> str:
+    """The profile-shift sum that makes the stated centre distance the zero-backlash one."""
+    center = pair.center_distance
+    need = required_shift_sum(pair, center) if center is not None else None
+    if need is None:
+        return fallback
+    which = "x2 - x1" if pair.kind is MeshKind.INTERNAL else "x1 + x2"
+    g1, g2 = pair.data["gear1"], pair.data["gear2"]
+    x1, x2 = (num(pair.tooth[g].x) if g in pair.tooth and is_num(pair.tooth[g].x) else 0.0 for g in (g1, g2))
+    have = x2 - x1 if pair.kind is MeshKind.INTERNAL else x1 + x2
+    reference = pair.value("reference_center_distance")
+    if reference is not None and (abs(need) > SHIFT_REACH or abs(have - need) < 1e-4):
+        # the shift sum that would reach it is out of practice, or already given: move the axes
+        return (f"no profile shift makes this pair work {num(center) * 1000:.6g} mm apart ({which} = "
+                f"{need:.4g} would be needed): bring the axes near {reference * 1000:.6g} mm, "
+                f"or {fallback.split(', or ')[0]}")
+    return (f"shift the profiles so that {which} = {need:.4f} (`{g1}`, `{g2}`: `profile_shift = ...`), "
+            f"or {fallback.split(', or ')[0]}")
+
+
+def too_close_help(train: Train, pair: PairGeometry) -> str:
+    """How far apart the axes must go: the zero-backlash a_w, from `center_distance` or
+    from the joints' `at` positions (which set it when the mesh does not)."""
+    need = pair.data.get("zero_backlash")
+    if need is None or not is_num(need):
+        return "increase `center_distance` or reduce the profile shift"
+    a_w = f"{num(need) * 1000:.6g} mm"
+    if pair.mesh.center_distance is not None:
+        return f"increase `center_distance` to {a_w.replace(' ', '')} (zero backlash), or reduce the profile shift"
+    given = given_center_distance(train, pair.mesh)
+    now = num(given) * 1000 if given is not None and is_num(given) else None
+    where = ("put both axes on one point" if now is not None and now <= 0 else
+             f"put the axes {now:.6g} mm apart" if now is not None else "put the axes too close")
+    return f"the joints' `at` positions {where}: place them {a_w} apart (zero backlash), or reduce the profile shift"
