@@ -253,3 +253,45 @@ def test_a_failed_ratio_says_when_the_bound_fits_the_reduction_or_the_other_sign
         assert f"write `{fix.removeprefix('require ')}`" in d.help
         _, after = run(fix)
         assert not [d for d in after if d.severity.value == "error"], after
+
+
+# a bound of another kind than its measure: SI values compared, so a bare 50 against a
+# centre distance was 50 m and passed for this 60 mm pair (a = m (z1 + z2)/2 = 60 mm)
+@pytest.mark.parametrize("req, bound, fix", [
+    ("require center_distance(a -- b) <= 50", "50", "50mm"),
+    ("require center_distance(a -- b) <= 50deg", "50deg", "50mm"),
+    ("require teeth(a) == 20000mm", "20000mm", "20000"),
+    ("require contact_ratio(a -- b) > 1mm", "1mm", "1"),
+    ("require mobility == 1rpm", "1rpm", "1"),
+    ("require ratio(a -> b) == -0.5rad", "-0.5rad", "-0.5"),
+    ("require speed(b) == -750", "-750", "-750rpm"),
+])
+def test_a_bound_of_another_kind_is_a_unit_mismatch(req: str, bound: str, fix: str) -> None:
+    compilation = compile_text(PAIR.format(module="module 2mm", drive="drive a = 1500rpm", req=req, za=20))
+    (d,) = [d for d in compilation.diagnostics if d.code == "unit-mismatch"]
+    assert (d.span.line, d.span.text) == (REQUIRE_LINE, bound)
+    assert d.help.endswith(f"`{fix}`")
+    fixed = PAIR.format(module="module 2mm", drive="drive a = 1500rpm", req=req.replace(bound, fix), za=20)
+    assert "unit-mismatch" not in [x.code for x in compile_text(fixed).diagnostics]
+
+
+def test_the_fixed_bounds_decide_as_the_numbers_say() -> None:
+    # 60 mm <= 50 mm fails, == 60 mm holds; w_b = -w_a/2 = -750 rpm holds
+    (r,), _ = run("require center_distance(a -- b) <= 50mm")
+    assert r.satisfied is False
+    (r,), _ = run("require center_distance(a -- b) == 60mm")
+    assert r.satisfied is True
+    (r,), _ = run("require speed(b) == -750rpm", drive="drive a = 1500rpm")
+    assert r.satisfied is True
+
+
+def test_a_tolerance_of_another_kind_is_a_unit_mismatch() -> None:
+    # `+- 0.1` against lengths is 0.1 m: ten centimetres of slack, not a tenth of a millimetre
+    compilation = compile_text(PAIR.format(module="module 2mm", drive="",
+                                           req="require center_distance(a -- b) == 60.5mm +- 0.1", za=20))
+    (d,) = [d for d in compilation.diagnostics if d.code == "unit-mismatch"]
+    assert d.span.text == "0.1" and "`+- 0.1mm`" in d.help
+    (r,), _ = run("require center_distance(a -- b) == 60.5mm +- 0.1mm")
+    assert r.satisfied is False
+    (r,), _ = run("require center_distance(a -- b) == 60.05mm +- 0.1mm")
+    assert r.satisfied is True

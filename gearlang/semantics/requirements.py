@@ -15,6 +15,12 @@ from gearlang.semantics.expressions import MATH_FUNCTIONS, Evaluator, Value, kin
 from gearlang.syntax import ast
 
 
+MEASURE_KINDS: dict[str, str] = {"center_distance": "length", "speed": "speed", "torque": "torque",
+                                 "power": "power"}
+"""The kind of quantity each measure is; the rest (g, i, mobility, teeth, ...) are bare numbers."""
+_UNIT_OF = {"length": "mm", "speed": "rpm", "torque": "N*m", "power": "W", "count": ""}
+
+
 class RequirementBuilder:
     def __init__(self, diagnostics: Diagnostics, ctx: Context, evaluate: Evaluator):
         self.diagnostics = diagnostics
@@ -27,6 +33,8 @@ class RequirementBuilder:
         left = self._side(s.left)
         right = self._side(s.right)  # type: ignore[arg-type]
         if left is None or right is None:
+            return None
+        if not self._same_kind(s.left, left, s.right, right):  # type: ignore[arg-type]
             return None
         tolerance = None
         if s.tolerance is not None:
@@ -45,8 +53,41 @@ class RequirementBuilder:
                         label=f"this is {kind_word(value.kind)}", help="write e.g. `+- 0.5%`"))
                     return None
                 tolerance = tolerance / 100
+            else:
+                want = self._kind(s.left, left)
+                if value.kind != want and not (value.kind == "count" and value.expr == 0):
+                    number = value.span.text.strip().rstrip("abcdefghijklmnopqrstuvwxyz*/").strip()
+                    self.diagnostics.add(error(
+                        "unit-mismatch", f"the tolerance is {kind_word(value.kind)}; the values compared "
+                        f"are {kind_word(want)}", value.span, label=f"this is {kind_word(value.kind)}",
+                        help=f"write e.g. `+- {number}{_UNIT_OF.get(want, '')}`, or a percentage: `+- 1%`"))
+                    return None
         return m.Requirement("compare", left, s.op, right, tolerance, None, (), s.span,
                              self.ctx.prefix, self.ctx.origin, relative=s.relative)
+
+    def _kind(self, node: ast.Expr, side: m.Measure | sympy.Expr) -> str:
+        if isinstance(side, m.Measure):
+            return MEASURE_KINDS.get(side.function, "count")
+        return self.evaluate(node).kind
+
+    def _same_kind(self, lnode: ast.Expr, left: m.Measure | sympy.Expr,
+                   rnode: ast.Expr, right: m.Measure | sympy.Expr) -> bool:
+        """Both sides of a comparison are one kind of quantity: a bare `50` against a centre
+        distance would be 50 m, `20000mm` against a tooth count 20 (SI values compared)."""
+        lk, rk = self._kind(lnode, left), self._kind(rnode, right)
+        if lk == rk:
+            return True
+        measure, bound, node = (left, rk, rnode) if isinstance(left, m.Measure) else (right, lk, lnode)
+        want = lk if measure is left else rk
+        written = node.span.text.strip()
+        number = written.rstrip("abcdefghijklmnopqrstuvwxyz*/%").strip() or "1"
+        example = f"{number}{_UNIT_OF.get(want, '')}" if want in _UNIT_OF or want == "count" else written
+        what = f"`{measure.span.text.strip()}`" if isinstance(measure, m.Measure) else "the left side"
+        self.diagnostics.add(error(
+            "unit-mismatch", f"{what} is {kind_word(want)}, and `{written}` is {kind_word(bound)}",
+            node.span, label=f"this is {kind_word(bound)}",
+            help=f"compare it with {kind_word(want)}: write e.g. `{example}`"))
+        return False
 
     def _known(self, name: ast.Name | ast.Ref, known: tuple[str, ...], what: str, code: str) -> bool:
         text = name.dotted if isinstance(name, ast.Ref) else name.text
