@@ -245,3 +245,36 @@ def test_crossed_helical_pair_reverses_like_an_external_pair():
     kit.gear("worm_wheel", 40).gear("pinion", 16).revolute("worm_wheel", "pinion")
     kit.mesh("pinion", "worm_wheel", kind=MeshKind.CROSSED, shaft_angle=sympy.pi / 2)
     assert analyze_train(kit.build()).ratio("pinion", "worm_wheel").g == R(-16, 40)
+
+
+UNDER = """train t {{
+    module 2mm
+    ground frame
+    gear sun (teeth = 24)
+    carrier arm
+    gear planet (teeth = 36) x 3
+    ring annulus (teeth = 96)
+    shaft out
+    revolute sun, arm, annulus -> frame
+    revolute planet -> arm
+    join out, arm
+    mesh sun -- planet
+    mesh planet -- annulus
+    analyze {{ input sun  output {output} {held} }}
+}}
+"""
+
+
+@pytest.mark.parametrize("output", ["arm", "out"])
+def test_the_under_constrained_help_names_a_member_that_fixes_it(output: str) -> None:
+    """Sun in, arm (or the shaft joined to it) out, nothing held: mobility 2 (Eq. 1.2). The
+    member to hold is the annulus, never the output or a body joined to it; held, it gives
+    Willis' g = N_s/(N_s + N_r) = 24/120 = 1/5."""
+    from gearlang.analysis.api import analyze
+
+    result = analyze(UNDER.format(output=output, held=""))
+    (d,) = [d for d in result.diagnostics if d.code == "under-constrained"]
+    assert d.message.endswith("here; hold or drive `annulus`"), d.message
+    fixed = analyze(UNDER.format(output=output, held="held annulus"))
+    assert not fixed.has_errors
+    assert fixed.trains[0].ratios[0].g == sympy.Rational(1, 5)

@@ -89,15 +89,33 @@ class Engine:
         w_in = speed_symbol(self.graph.expand(input)[0])
         others = [sol.free_body[s] for s in form if s != w_in]
         if others:
+            fixing = self._fixing(closure, input, output, held, engaged)
+            tail = ("hold or drive " + " or ".join(f"`{b}`" for b in fixing) if fixing else
+                    f"holding no other member fixes it: mesh or join `{output}` to the members `{input}` drives")
             raise KinematicsError(
                 f"`{output}` does not follow from `{input}` alone: the train has mobility "
-                f"{sol.mobility} here; hold or drive " + ", ".join(f"`{b}`" for b in others),
-                code="under-constrained")
+                f"{sol.mobility} here; {tail}", code="under-constrained")
         gain = form.get(w_in, sympy.Integer(0))
         if not closure.angles or not as_expr(gain).free_symbols & set(closure.angles):
             return gain
         return at_input_angle(gain, closure.angles, self.graph.ground, self.graph.expand(input)[0],
                               lambda body: _rate(sol.form(body), w_in))
+
+    def _fixing(self, closure: Closure, input: str, output: str, held: tuple[str, ...],
+                engaged: tuple[str, ...]) -> list[str]:
+        """Main members (jointed to the ground), other than the input and output, whose
+        holding makes the output follow the input: what the under-constrained help names."""
+        cls = closure.classes(held, engaged)   # a body joined to an end is that end
+        ends = {cls[b] for b in self.graph.expand(input) + self.graph.expand(output) + [self.graph.ground]}
+        found: list[str] = []
+        for body in self.graph.ground_jointed():
+            if cls[body] in ends or len(found) == 3:
+                continue
+            sol = closure.eliminate(held=held + (body,), engaged=engaged, inputs=(input,))
+            w_in = speed_symbol(self.graph.expand(input)[0])
+            if not sol.dependent_inputs and set(sol.form(self.graph.expand(output)[0])) <= {w_in}:
+                found.append(body)
+        return found
 
     # -- Eq. 1.17-1.18
     def compound_form(self, input: str, output: str, held: Iterable[str] = (),
