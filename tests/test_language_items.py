@@ -289,3 +289,33 @@ train t {
     assert [r.g for r in result.trains[0].ratios] == [sympy.Rational(wc - Fraction(30, 21) * (1 - wc))]
     assert {r.text: r.satisfied for r in result.trains[0].requirements} == {
         "planets_evenly_spaced": True, "contact_ratio(front.sun -- front.planet) > 1": True}
+
+
+JOINED = """train t {{
+    module 2mm
+    ground frame
+    gear a (teeth = 20)
+    gear b (teeth = 40)
+    shaft out
+    revolute a, b -> frame
+    join out, b
+    mesh a -- b
+    analyze {{ {block} }}
+}}
+"""
+
+
+@pytest.mark.parametrize("block, code, message", [
+    ("input b  output out", "same-input-output",
+     "`b` and `out` are joined (one body): it is both an input and an output"),
+    ("input a  output out  held b", "held-and-driven",
+     "`b` is held, but it is joined to `out`, an input or output"),
+    ("input a  output b  held b", "held-and-driven", "`b` is held and also an input or output"),
+])
+def test_joined_bodies_are_one_member_for_inputs_outputs_and_held(block: str, code: str, message: str) -> None:
+    # `join out, b` makes one rigid body: out's ratio to b is 1 and holding b holds out (was g = 0)
+    diagnostics = compile_text(JOINED.format(block=block)).diagnostics
+    assert [(d.code, d.message) for d in diagnostics if d.code == code] == [(code, message)]
+    # the shaft itself as the output is fine: g = -20/40 (Eq. 1.1)
+    fine = analyze(JOINED.format(block="input a  output out"))
+    assert not fine.has_errors and fine.trains[0].ratios[0].g == sympy.Rational(-1, 2)

@@ -6,6 +6,8 @@ labels at the other places involved, and a help line.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import sympy
 
 from gearlang import model as m
@@ -251,16 +253,44 @@ def _analyses(train: m.Train, diagnostics: Diagnostics) -> None:
                 diagnostics.add(error(
                     "ground-as-input", "the ground does not move; it cannot be an input or output",
                     analysis.span, help="name a moving member; hold members with `held`"))
-        both = set(analysis.inputs) & set(analysis.outputs)
-        for body in sorted(both):
-            diagnostics.add(error(
-                "same-input-output", f"`{body}` is both an input and an output", analysis.span,
-                help="the ratio of a member to itself is 1; name another output"))
-        for body in sorted(set(analysis.held) & (set(analysis.inputs) | set(analysis.outputs))):
-            diagnostics.add(error(
-                "held-and-driven", f"`{body}` is held and also an input or output", analysis.span,
-                help="a held member stands still; drive or read another member"))
+        rigid = _rigid_bodies(train)   # `join`ed bodies are one: compare them as one
+        ends = {rigid(b): b for b in analysis.inputs}
+        for body in analysis.outputs:
+            if rigid(body) in ends:
+                other = ends[rigid(body)]
+                what = (f"`{body}` is both an input and an output" if other == body else
+                        f"`{other}` and `{body}` are joined (one body): it is both an input and an output")
+                diagnostics.add(error(
+                    "same-input-output", what, analysis.span,
+                    help="the ratio of a member to itself is 1; name another output"))
+        moving = {rigid(b): b for b in analysis.inputs + analysis.outputs}
+        for body in analysis.held:
+            if rigid(body) in moving:
+                other = moving[rigid(body)]
+                what = (f"`{body}` is held and also an input or output" if other == body else
+                        f"`{body}` is held, but it is joined to `{other}`, an input or output")
+                diagnostics.add(error(
+                    "held-and-driven", what, analysis.span,
+                    help="a held member stands still; drive or read another member"))
         for drive in analysis.drives:
             if drive.body == train.ground:
                 diagnostics.add(error("ground-as-input", "the ground cannot be driven", drive.span,
                                       help="drive a moving member"))
+
+
+def _rigid_bodies(train: m.Train) -> Callable[[str], str]:
+    """Each body's representative once `join` has made rigid groups of them."""
+    parent: dict[str, str] = {}
+
+    def find(body: str) -> str:
+        while parent.get(body, body) != body:
+            body = parent[body]
+        return body
+
+    for join in train.joins:
+        first = find(join.bodies[0])
+        for other in join.bodies[1:]:
+            root = find(other)
+            if root != first:
+                parent[root] = first
+    return find
