@@ -7,6 +7,7 @@ from gearlang."""
 from __future__ import annotations
 
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 import sympy
@@ -14,6 +15,8 @@ import sympy
 from gearlang.analysis.api import analyze
 from gearlang.frontend import compile_text
 from gearlang.source import Span
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def codes(diagnostics) -> list[str]:
@@ -319,3 +322,21 @@ def test_joined_bodies_are_one_member_for_inputs_outputs_and_held(block: str, co
     # the shaft itself as the output is fine: g = -20/40 (Eq. 1.1)
     fine = analyze(JOINED.format(block="input a  output out"))
     assert not fine.has_errors and fine.trains[0].ratios[0].g == sympy.Rational(-1, 2)
+
+
+def test_a_brake_on_a_planet_is_an_error_and_its_help_fixes_it() -> None:
+    # the planet's axis orbits with the arm: braking it to the frame set its spin to 0 and
+    # gave g = 10/17 for a state no gearbox has. Braking the annulus instead: Willis with
+    # the annulus held, g = N_s/(N_s + N_r) = 30/102 = 5/17.
+    text = (ROOT / "tests" / "ui" / "brake_on_orbiting_member.gear").read_text(encoding="utf-8")
+    diagnostics = compile_text(text).diagnostics
+    (d,) = [d for d in diagnostics if d.code == "brake-on-orbiting-member"]
+    assert d.help.endswith("e.g. `brake B : sun`")
+    fixed = analyze(text.replace("brake B : planet", "brake B : annulus"))
+    assert not fixed.has_errors
+    assert [r.g for r in fixed.trains[0].ratios if r.state == "stop"] == [sympy.Rational(5, 17)]
+    # a gear on a bracket joined to the frame turns about a fixed axis: it may be braked
+    bracket = text.replace("    brake B : planet\n", "    body bracket {}\n    gear idler (teeth = 20)\n"
+                           "    join bracket, frame\n    revolute idler -> bracket\n    mesh idler -- sun\n"
+                           "    brake B : idler\n")
+    assert "brake-on-orbiting-member" not in [d.code for d in compile_text(bracket).diagnostics]

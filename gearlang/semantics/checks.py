@@ -32,6 +32,7 @@ def check_train(train: m.Train, diagnostics: Diagnostics) -> None:
     _teeth_and_counts(train, labelled)
     _meshes(train, labelled)
     _analyses(train, diagnostics)
+    _brakes(train, diagnostics)
     if not diagnostics.has_errors:  # an unresolved mesh would leave its gears unconnected
         _unconnected(train, labelled)
 
@@ -276,6 +277,34 @@ def _analyses(train: m.Train, diagnostics: Diagnostics) -> None:
             if drive.body == train.ground:
                 diagnostics.add(error("ground-as-input", "the ground cannot be driven", drive.span,
                                       help="drive a moving member"))
+
+
+def _brakes(train: m.Train, diagnostics: Diagnostics) -> None:
+    """A brake holds a member to the housing, so the member turns about an axis fixed in it:
+    one whose body (or a body joined to it) is jointed to the ground. A planet's axis orbits
+    with its carrier; braking it would set its absolute spin to 0, which no gearbox can."""
+    rigid = _rigid_bodies(train)
+    jointed = {joint.body: joint for joint in train.joints}
+    for element in train.shift_elements.values():
+        if element.kind is not m.ShiftKind.BRAKE:
+            continue
+        group = [b for b in train.bodies if rigid(b) == rigid(element.a)] or [element.a]
+        if rigid(train.ground) == rigid(element.a) or any(
+                jointed[b].base == train.ground for b in group if b in jointed):
+            continue
+        carried = next((jointed[b] for b in group if b in jointed), None)
+        if carried is None or rigid(carried.base) == rigid(train.ground):
+            continue   # not jointed (unconnected-body says so), or on a bracket fixed to the ground
+        prefix = element.a.rpartition(".")[0]
+        fixed = sorted((b for b, j in jointed.items() if j.base == train.ground and b != train.ground),
+                       key=lambda b: (b.rpartition(".")[0] != prefix, list(train.bodies).index(b)
+                                      if b in train.bodies else 0))
+        diagnostics.add(error(
+            "brake-on-orbiting-member", f"`{element.a}` turns on `{carried.base}`, so its axis orbits: "
+            "a brake can only hold a member turning about an axis fixed in the housing", element.span,
+            label="brakes a planet", labels=(Label(carried.span, f"`{element.a}` turns on `{carried.base}` here"),),
+            help=(f"brake a member jointed to `{train.ground}`, e.g. `brake {element.name} : {fixed[0]}`"
+                  if fixed else f"brake a member jointed to `{train.ground}`")))
 
 
 def _rigid_bodies(train: m.Train) -> Callable[[str], str]:
