@@ -331,3 +331,40 @@ train t {
 }
 """), "text")
     assert "g(k)" not in text and "g(v) = -k*cos(v) - 1" in text
+
+
+TOOTHED = """train t {{
+    module 2mm
+    ground frame
+    gear a (teeth = {za})
+    gear b (teeth = {zb})
+    revolute a -> frame
+    revolute b -> frame at 60mm
+    mesh a -- b  g(v) = {g}
+}}
+"""
+
+
+@pytest.mark.parametrize("za, zb, g, mismatch", [
+    (20, 40, "1 + 3/10*cos(v)", True),          # mean 1 (the cos term integrates to 0), teeth 1/2
+    (20, 40, "1/2 + 3/20*cos(v)", False),       # mean 1/2 = 20/40
+    (30, 30, "1 + 3/10*cos(v)", False),         # mean 1 = 30/30
+    (30, 20, "1 + 3/10*cos(v)", True),          # teeth say 3/2
+])
+def test_teeth_on_a_noncircular_pair_must_agree_with_the_mean_of_g(za: int, zb: int, g: str, mismatch: bool) -> None:
+    from gearlang.analysis.api import analyze
+
+    result = analyze(TOOTHED.format(za=za, zb=zb, g=g))
+    found = [d for d in result.diagnostics if d.code == "transmission-teeth-mismatch"]
+    assert bool(found) is mismatch
+    if mismatch:
+        assert found[0].help.startswith(f"scale g so that its mean over a turn is {sympy.Rational(za, zb)}")
+
+
+def test_a_noncircular_mesh_without_teeth_or_g_is_an_error() -> None:
+    # it added no constraint: mobility 2 where one mesh should leave 1 (Eq. 1.2)
+    from gearlang.frontend import compile_text
+
+    text = TOOTHED.format(za=20, zb=40, g="1").replace("(teeth = 20)", "(noncircular)").replace("  g(v) = 1", "")
+    (d,) = [d for d in compile_text(text).diagnostics if d.code == "mesh-needs-transmission"]
+    assert "`a` no teeth" in d.message and "`mesh a -- b g(v) = 1 + 0.3*cos(v)`" in d.help

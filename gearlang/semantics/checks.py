@@ -13,6 +13,7 @@ import sympy
 from gearlang import model as m
 from gearlang.diagnostics import Diagnostics, InstanceDiagnostics, Label, error, warning
 from gearlang.limits import current
+from gearlang.source import Span
 from gearlang.units import to_deg, to_mm
 
 
@@ -134,6 +135,16 @@ def _meshes(train: m.Train, labelled: _Labelled) -> None:
             diagnostics.add(error(
                 "internal-mesh-needs-ring", "an internal mesh needs a ring", mesh.span,
                 help="declare one of the gears with `ring`, or drop `kind = internal`"))
+        bare = next((g for g in (a, b) if g.teeth is None and g.noncircular and g.kind is not m.GearKind.WORM), None)
+        # nothing relates the two speeds (unless its transmission function failed, said already)
+        if mesh.transmission is None and bare is not None and not _said_at(labelled.diagnostics, mesh.span):
+            diagnostics.add(error(
+                "mesh-needs-transmission", f"`{mesh.a}--{mesh.b}` has no transmission function and "
+                f"`{bare.name}` no teeth: nothing relates the two speeds", mesh.span,
+                labels=(Label(bare.span, "a noncircular gear without teeth"),),
+                help=f"write `mesh {mesh.a} -- {mesh.b} g(v) = 1 + 0.3*cos(v)` (g = dv_b/dv_a, seed "
+                     "Table 1.1), or give both gears `teeth = ...`"))
+            continue
         if mesh.transmission is None:
             _same(train, mesh, a, b, "module", a.module, b.module, diagnostics)
             _same(train, mesh, a, b, "pressure_angle", a.pressure_angle, b.pressure_angle, diagnostics)
@@ -145,6 +156,12 @@ def _meshes(train: m.Train, labelled: _Labelled) -> None:
                 mesh.span, labels=(Label(train.bodies[a.body].span, "no joint links this body"),
                                    Label(train.bodies[b.body].span, "... to this one")),
                 help=_joint_help(train, a.body, b.body)))
+
+
+def _said_at(diagnostics: Diagnostics, span: Span) -> bool:
+    """Whether an error already lies inside `span` (a statement's own failed part)."""
+    return any(d.severity.value == "error" and d.span is not None and d.span.source is span.source
+               and span.start <= d.span.start < span.end for d in diagnostics.items)
 
 
 def _joint_help(train: m.Train, body_a: str, body_b: str) -> str:

@@ -353,7 +353,7 @@ def analyze_noncircular(train: Train, analysis: Any) -> tuple[list[NoncircularRe
             results.append(result)
             continue
         result.integral = integral_check(g)
-        diagnostics.extend(_integral_diagnostics(result))
+        diagnostics.extend(_integral_diagnostics(result) or _teeth_agree(train, result))
         if not _periodic(g):
             diagnostics.append(warning(
                 "transmission-not-periodic",
@@ -440,3 +440,23 @@ def _integral_diagnostics(result: NoncircularResult) -> list[Diagnostic]:
                         notes=(f"no p/q with q <= {MAX_DENOMINATOR} within {RATIONAL_TOLERANCE:g}",),
                         help="make the mean of g over a turn a simple fraction")]
     return []
+
+
+def _teeth_agree(train: Train, result: NoncircularResult) -> list[Diagnostic]:
+    """Teeth on both gears fix the turns of the output per turn of the input at z_a/z_b (the
+    pitch curves' lengths, one circular pitch a tooth); g's mean over a turn must be that."""
+    za, zb = (train.gears[n].teeth for n in (result.a, result.b))
+    check = result.integral
+    if za is None or zb is None or not (za.is_Integer and zb.is_Integer) or not check.rational:
+        return []
+    want = sympy.Rational(za, zb)
+    if abs(check.ratio) == want:
+        return []
+    return [error("transmission-teeth-mismatch",
+                  f"g(v) of `{result.name}` turns `{result.b}` {sympy.sstr(abs(check.ratio))} times a turn of "
+                  f"`{result.a}`, but their teeth ({za} and {zb}) make it {sympy.sstr(want)}",
+                  result.mesh.transmission.span, label=f"mean of g over a turn: {sympy.sstr(abs(check.ratio))}",
+                  notes=("a noncircular pair's pitch curves carry the teeth at one circular pitch, so one "
+                         "turn of the input turns the output z_a/z_b times (seed §1.15)",),
+                  help=f"scale g so that its mean over a turn is {sympy.sstr(want)}, or drop `teeth` from "
+                       "both gears (a noncircular gear may omit them)")]
