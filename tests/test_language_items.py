@@ -340,3 +340,24 @@ def test_a_brake_on_a_planet_is_an_error_and_its_help_fixes_it() -> None:
                            "    join bracket, frame\n    revolute idler -> bracket\n    mesh idler -- sun\n"
                            "    brake B : idler\n")
     assert "brake-on-orbiting-member" not in [d.code for d in compile_text(bracket).diagnostics]
+
+
+def test_a_name_imported_under_an_alias_is_suggested_with_it(tmp_path: Path) -> None:
+    from gearlang.frontend import compile_file
+
+    (tmp_path / "parts").mkdir()
+    (tmp_path / "parts" / "stage.gear").write_text(
+        'component spur_stage(pinion "pinion teeth", wheel "wheel teeth") {\n    port input, output\n'
+        "    ground frame\n    gear input (teeth = pinion)\n    gear output (teeth = wheel)\n"
+        "    revolute input, output -> frame\n    mesh input -- output\n}\n", encoding="utf-8")
+    spec = tmp_path / "t.gear"
+    spec.write_text("import parts.stage as st\nimport std.tooth_systems.iso53 as iso\ntrain t {\n"
+                    "    tooth_system iso53\n    module 1mm\n    ground frame\n"
+                    "    set s1 = spur_stage(16, 48)\n}\n", encoding="utf-8")
+    found = {d.code: d.help for d in compile_file(spec).diagnostics}
+    assert found["unknown-component"] == "it is imported as `st.spur_stage`: write `set s1 = st.spur_stage(16, 48)`"
+    spec.write_text(spec.read_text().replace("spur_stage(", "st.spur_stage("))
+    found = {d.code: d.help for d in compile_file(spec).diagnostics}   # the gears now use the system
+    assert found == {"unknown-tooth-system": "it is imported as `iso.iso53`: name it so"}
+    spec.write_text(spec.read_text().replace("system iso53", "system iso.iso53"))
+    assert not compile_file(spec).diagnostics.has_errors

@@ -111,7 +111,7 @@ class TrainElaborator:
                     continue
                 ctx.settings.own[s.key.text] = Setting(
                     s.value, s.value.span, evaluate, ctx.file_scope.lookup_tooth_system,
-                    lambda c=ctx: list(c.file_scope.tooth_systems))
+                    ctx.file_scope.tooth_system_names)
         grounds_seen: list[ast.GroundDecl] = []
         for s in stmts:
             if isinstance(s, ast.GroundDecl):
@@ -268,10 +268,15 @@ class TrainElaborator:
             return
         found = ctx.file_scope.lookup_component(s.component)
         if found is None:
-            names = list(ctx.file_scope.components)
+            scope = ctx.file_scope
+            aliased = [f"{alias}.{name}" for alias, space in scope.namespaces.items() for name in space.components]
+            wanted = s.component.parts[-1].text
+            exact = [q for q in aliased if q.rpartition(".")[2] == wanted]   # `import p as st`: `st.x`
             self.diagnostics.add(error(
                 "unknown-component", f"no component named `{s.component.dotted}`", s.component.span,
-                help=did_you_mean(s.component.dotted, names)
+                help=(f"it is imported as `{exact[0]}`: write `{s.span.text.strip().replace(s.component.dotted, exact[0], 1)}`"
+                      if exact
+                      else did_you_mean(s.component.dotted, list(scope.components) + aliased))
                 or "import one, e.g. `import std.planetary.simple_planetary`"))
             return
         decl, comp_scope = found
@@ -437,7 +442,7 @@ class TrainElaborator:
             builder = GearBuilder(
                 ctx.diagnostics, Evaluator(ctx.lookup_value, ctx.diagnostics, ctx.value_names),  # type: ignore[arg-type]
                 ctx.settings, ctx.file_scope.lookup_tooth_system,
-                lambda c=ctx: list(c.file_scope.tooth_systems), default)
+                ctx.file_scope.tooth_system_names, default)
             gears[draft.qualified] = builder.build(draft.decl, draft.qualified, draft.body,
                                                    draft.qualified in acc.noncircular)
         return gears

@@ -54,6 +54,11 @@ class FileScope:
             return self.namespaces[ref.parts[0].text].tooth_systems.get(ref.parts[1].text)
         return None
 
+    def tooth_system_names(self) -> list[str]:
+        """Every tooth system this file can name: its own, then `alias.name` of its aliases."""
+        return list(self.tooth_systems) + [f"{alias}.{name}" for alias, space in self.namespaces.items()
+                                           for name in space.tooth_systems]
+
     def lookup_component(self, ref: ast.Ref) -> tuple[ast.ComponentDecl, "FileScope"] | None:
         if len(ref.parts) == 1:
             return self.components.get(ref.parts[0].text)

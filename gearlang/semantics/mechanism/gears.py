@@ -267,9 +267,11 @@ class GearBuilder:
             system = where.lookup_tooth_system(node.ref)
             if system is not None:
                 return system
+            names = where.tooth_system_names()
+            exact = [q for q in names if "." in q and q.rpartition(".")[2] == node.ref.dotted]
             self.diagnostics.add(error(
                 "unknown-tooth-system", f"no tooth system named `{node.ref.dotted}`", node.span,
-                help=did_you_mean(node.ref.dotted, where.tooth_system_names())
+                help=(f"it is imported as `{exact[0]}`: name it so" if exact else did_you_mean(node.ref.dotted, names))
                 or "import one, e.g. `import std.tooth_systems.iso53`"))
             return self.default_tooth_system
         self.diagnostics.add(error("bad-value", "a tooth system is named, e.g. `iso53`", found[1],
