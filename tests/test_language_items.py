@@ -361,3 +361,14 @@ def test_a_name_imported_under_an_alias_is_suggested_with_it(tmp_path: Path) -> 
     assert found == {"unknown-tooth-system": "it is imported as `iso.iso53`: name it so"}
     spec.write_text(spec.read_text().replace("system iso53", "system iso.iso53"))
     assert not compile_file(spec).diagnostics.has_errors
+
+
+def test_an_unknown_member_of_an_instance_lists_its_ports() -> None:
+    text = ("import std.differential.bevel_differential\ntrain t {\n    module 2mm\n    ground frame\n"
+            "    set d = bevel_differential(side = 16, pinion = 10)\n"
+            "    analyze { inputs d.case  output d.left  held d.right }\n}\n")
+    (d,) = [d for d in compile_text(text).diagnostics if d.code == "unknown-name"]
+    assert d.message == "no body or gear named `case` in `d`"
+    assert d.help == "`d` has the ports `d.carrier`, `d.left`, `d.right`, `d.pinion`"
+    fixed = compile_text(text.replace("d.case", "d.carrier"))
+    assert "unknown-name" not in [x.code for x in fixed.diagnostics]

@@ -144,10 +144,14 @@ class Context:
         grounds = [n for n, member in ctx.members.items() if member.kind == "ground"]
         if part.text == "ground" and grounds and "ground" in want:   # the keyword, not its name
             hint = f"this train's ground is named `{grounds[0]}` (`ground {grounds[0]}`): write `{grounds[0]}`"
+        inside = ctx is not self   # a member of an instance: its ports are what may be named
+        prefix = ".".join(p.text for p in ref.parts[:next(i for i, p in enumerate(ref.parts) if p is part)])
+        ports = (f"{ctx.label} has the ports " + ", ".join(f"`{prefix}.{n}`" for n in candidates)
+                 if inside and candidates else None)
         self.diagnostics.add(error(
             code, f"no {what} named `{part.text}`{where}", part.span, label="not declared",
-            help=did_you_mean(part.text, candidates) or hint
-            or (f"declare it, e.g. `gear {part.text} (teeth = 20)`" if code == "unknown-name"
+            help=did_you_mean(part.text, candidates) or hint or ports
+            or (f"declare it, e.g. `gear {part.text} (teeth = 20)`" if code == "unknown-name" and not inside
                 else "declare it first")))
 
     def _wrong_kind(self, part: ast.Name, member: Member, want: tuple[str, ...]) -> None:
