@@ -372,3 +372,18 @@ def test_an_unknown_member_of_an_instance_lists_its_ports() -> None:
     assert d.help == "`d` has the ports `d.carrier`, `d.left`, `d.right`, `d.pinion`"
     fixed = compile_text(text.replace("d.case", "d.carrier"))
     assert "unknown-name" not in [x.code for x in fixed.diagnostics]
+
+
+@pytest.mark.parametrize("where, fraction", [("mesh a -- b (efficiency = 98%)", "0.98"),
+                                             ("mesh a -- b (friction = 5%)", "0.05")])
+def test_a_percentage_outside_a_tolerance_gets_the_fraction(where: str, fraction: str) -> None:
+    text = f"train t {{\n    module 2mm\n    ground frame\n    gear a (teeth = 20)\n    gear b (teeth = 40)\n" \
+           f"    revolute a, b -> frame\n    {where}\n}}\n"
+    (d,) = compile_text(text).diagnostics
+    assert (d.code, d.span.text) == ("percent-outside-tolerance", "%")
+    assert d.help == f"write the fraction: `{fraction}` (an efficiency, a ratio)"
+    number = where.split("= ")[1].split("%")[0]
+    assert not compile_text(text.replace(f"{number}%", fraction)).diagnostics.has_errors
+    # in a tolerance a percentage is what it is
+    assert not compile_text(text.replace(where, "mesh a -- b\n    require ratio(a -> b) == -1/2 +- 1%")
+                            ).diagnostics.has_errors

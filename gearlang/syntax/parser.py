@@ -289,8 +289,25 @@ def _synonym(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | None:
                  label=f"write `{keyword}`", help=help_text)
 
 
+def _percent(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | None:
+    """`98%` outside a tolerance: a percentage is only a tolerance's (`+- 0.5%`); elsewhere
+    the value is the fraction itself, which the help writes with the user's number."""
+    token = getattr(exc, "token", None)
+    if not isinstance(exc, UnexpectedToken) or token is None or token.type != "PERCENT":
+        return None
+    before = source.text[:token.start_pos or 0].rstrip()
+    digits = before[len(before.rstrip("0123456789.")):]
+    try:
+        fraction = f"{float(digits) / 100:.6g}"
+    except ValueError:
+        fraction = "0.98"
+    span = source.span(token.start_pos or 0, token.end_pos or 0)
+    return error("percent-outside-tolerance", "a percentage is written only in a tolerance (`+- 0.5%`)",
+                 span, label="not a unit", help=f"write the fraction: `{fraction}` (an efficiency, a ratio)")
+
+
 def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
-    misspelt = _synonym(source, exc) or _misspelt_keyword(source, exc)
+    misspelt = _synonym(source, exc) or _percent(source, exc) or _misspelt_keyword(source, exc)
     if misspelt is not None:
         return misspelt
     code = None if isinstance(exc, UnexpectedCharacters) else _match_known_bad(exc)
