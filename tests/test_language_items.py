@@ -387,3 +387,13 @@ def test_a_percentage_outside_a_tolerance_gets_the_fraction(where: str, fraction
     # in a tolerance a percentage is what it is
     assert not compile_text(text.replace(where, "mesh a -- b\n    require ratio(a -> b) == -1/2 +- 1%")
                             ).diagnostics.has_errors
+
+
+@pytest.mark.parametrize("setting, size", [("face_width 1e-30mm", "small"), ("face_width exp(1000)*1mm", "large")])
+def test_numbers_out_of_reach_say_which_way(setting: str, size: str) -> None:
+    # 1e-30 mm is 1e-33 m: 34 digits of denominator, too small (it was called too large);
+    # exp(1000) mm is a closed form of 435 digits, which reached the report as inf
+    text = f"train t {{\n    module 2mm\n    {setting}\n    ground frame\n    gear a (teeth = 20)\n}}\n"
+    (d,) = [d for d in compile_text(text).diagnostics if d.code == "number-too-large"]
+    assert d.message == f"this number is too {size} to work with"
+    assert not compile_text(text.replace(setting, "face_width exp(2)*1mm")).diagnostics.has_errors

@@ -248,12 +248,30 @@ class Evaluator:
                 label=f"comes to {sympy.sstr(expr)}",
                 help="check the arguments of log, sqrt, asin, acos and the divisors"))
             return poison(value.span)
-        if isinstance(expr, sympy.Rational) and (
-                len(str(abs(expr.p))) > current().digits or len(str(expr.q)) > current().digits):
+        digits = current().digits
+        if isinstance(expr, sympy.Rational) and (len(str(abs(expr.p))) > digits or len(str(expr.q)) > digits):
+            small = len(str(expr.q)) > digits and abs(expr) < 1
+            self.diagnostics.add(error("number-too-large", f"this number is too {'small' if small else 'large'} "
+                                       "to work with", value.span,
+                                       help=f"keep numbers under {digits} digits (in SI units: metres, radians)"))
+            return poison(value.span)
+        if isinstance(expr, sympy.Basic) and not expr.is_Rational and expr.has(sympy.exp, sympy.Pow) \
+                and expr.is_number and _huge(expr, digits):
             self.diagnostics.add(error("number-too-large", "this number is too large to work with",
-                                       value.span, help=f"keep numbers under {current().digits} digits"))
+                                       value.span, label="more than 10^%d" % digits,
+                                       help=f"keep numbers under {digits} digits"))
             return poison(value.span)
         return value
+
+
+def _huge(expr: sympy.Basic, digits: int) -> bool:
+    """Whether a closed form (exp(10^6), 10^(10^3) as a power of pi ...) exceeds 10^digits:
+    a float there is inf, or has lost every digit."""
+    try:
+        size = abs(complex(sympy.N(expr, 15)))
+    except (TypeError, ValueError, OverflowError):
+        return False
+    return not size < 10.0 ** digits
 
 
 def expect_kind(value: Value, kinds: tuple[str, ...], what: str, diagnostics: Diagnostics,
