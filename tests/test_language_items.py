@@ -397,3 +397,15 @@ def test_numbers_out_of_reach_say_which_way(setting: str, size: str) -> None:
     (d,) = [d for d in compile_text(text).diagnostics if d.code == "number-too-large"]
     assert d.message == f"this number is too {size} to work with"
     assert not compile_text(text.replace(setting, "face_width exp(2)*1mm")).diagnostics.has_errors
+
+
+def test_a_gear_that_slides_or_a_rack_that_turns_is_an_error() -> None:
+    # the sliding round gear was solved as if it turned: g = -20/100 = -1/5 for a body that
+    # cannot turn. As a rack it is the pinion's pitch line: v = w r = 20 m/2 per radian.
+    text = (ROOT / "tests" / "ui" / "joint_kind_mismatch.gear").read_text(encoding="utf-8")
+    (d,) = [d for d in compile_text(text).diagnostics if d.code == "joint-kind-mismatch"]
+    assert d.help == "declare it `rack bar (teeth = 100)`, or joint it with `revolute bar -> bed`"
+    assert not compile_text(text.replace("gear bar", "rack bar")).diagnostics.has_errors
+    turning = text.replace("gear bar", "rack bar").replace("prismatic bar -> bed", "revolute bar -> bed")
+    (r,) = [d for d in compile_text(turning).diagnostics if d.code == "joint-kind-mismatch"]
+    assert r.help == "joint it with `prismatic bar -> bed`"

@@ -34,6 +34,7 @@ def check_train(train: m.Train, diagnostics: Diagnostics) -> None:
     _meshes(train, labelled)
     _analyses(train, diagnostics)
     _brakes(train, diagnostics)
+    _joint_kinds(train, labelled)
     if not diagnostics.has_errors:  # an unresolved mesh would leave its gears unconnected
         _unconnected(train, labelled)
 
@@ -294,6 +295,34 @@ def _analyses(train: m.Train, diagnostics: Diagnostics) -> None:
             if drive.body == train.ground:
                 diagnostics.add(error("ground-as-input", "the ground cannot be driven", drive.span,
                                       help="drive a moving member"))
+
+
+def _joint_kinds(train: m.Train, labelled: _Labelled) -> None:
+    """A rack slides and a round gear turns: a gear on a `prismatic` joint would mesh without
+    turning, a rack on a `revolute` one would swing its straight teeth off the pinion."""
+    for joint in train.joints:
+        body = train.bodies.get(joint.body)
+        if body is None or not body.gears:
+            continue
+        kinds = {train.gears[g].kind for g in body.gears if g in train.gears}
+        racks = kinds == {m.GearKind.RACK}
+        if joint.kind is m.JointKind.PRISMATIC and not racks and m.GearKind.RACK not in kinds:
+            labelled.for_body(body.name).add(error(
+                "joint-kind-mismatch", f"`{body.name}` is a round gear on a `prismatic` joint: it would "
+                "slide without turning, which only a rack's straight teeth can do", joint.span,
+                labels=(Label(body.span, "declared as a gear here"),),
+                help=f"declare it `rack {body.name} (teeth = {_teeth_text(train, body)})`, or joint it with "
+                     f"`revolute {body.name} -> {joint.base}`"))
+        elif joint.kind is m.JointKind.REVOLUTE and racks:
+            labelled.for_body(body.name).add(error(
+                "joint-kind-mismatch", f"`{body.name}` is a rack on a `revolute` joint: a rack slides "
+                "along its pitch line", joint.span, labels=(Label(body.span, "declared as a rack here"),),
+                help=f"joint it with `prismatic {body.name} -> {joint.base}`"))
+
+
+def _teeth_text(train: m.Train, body: m.Body) -> str:
+    teeth = next((train.gears[g].teeth for g in body.gears if g in train.gears), None)
+    return sympy.sstr(teeth) if teeth is not None and teeth.is_number else "100"
 
 
 def _brakes(train: m.Train, diagnostics: Diagnostics) -> None:
