@@ -478,3 +478,17 @@ train t {
     result = analyze(text.replace("drive a = w*1rpm, 10N*m ", ""))
     notes = [d.message for d in result.diagnostics if d.code == "no-efficiency"]
     assert notes == ["no efficiency for `a` -> `b`: the tooth counts need values"]
+
+
+def test_a_block_asking_for_efficiency_without_loss_data_is_told() -> None:
+    """`tables efficiency` with no `efficiency` or `friction` anywhere: eta = 1 everywhere and no
+    table, which a note now says (the section vanished silently); without the ask, nothing."""
+    from gearlang.analysis.api import analyze
+
+    text = ("train t {\n    module 2mm\n    ground frame\n    gear a (teeth = 20)\n    gear b (teeth = 40)\n"
+            "    revolute a, b -> frame\n    mesh a -- b\n    analyze { input a  output b  tables efficiency }\n}\n")
+    (d,) = [d for d in analyze(text).diagnostics if d.code == "no-loss-data"]
+    assert d.severity.value == "note" and "`mesh a -- b (efficiency = 0.98)`" in d.help
+    assert "no-loss-data" not in [x.code for x in analyze(text.replace("  tables efficiency", "")).diagnostics]
+    lossy = analyze(text.replace("mesh a -- b\n", "mesh a -- b (efficiency = 0.98)\n"))
+    assert "no-loss-data" not in [x.code for x in lossy.diagnostics] and lossy.trains[0].efficiency

@@ -319,6 +319,9 @@ def test_joined_bodies_are_one_member_for_inputs_outputs_and_held(block: str, co
     # `join out, b` makes one rigid body: out's ratio to b is 1 and holding b holds out (was g = 0)
     diagnostics = compile_text(JOINED.format(block=block)).diagnostics
     assert [(d.code, d.message) for d in diagnostics if d.code == code] == [(code, message)]
+    # two joined names as input and output may be meant (g = 1, exactly): a warning only
+    severity = "warning" if code == "same-input-output" else "error"
+    assert [d.severity.value for d in diagnostics if d.code == code] == [severity]
     # the shaft itself as the output is fine: g = -20/40 (Eq. 1.1)
     fine = analyze(JOINED.format(block="input a  output out"))
     assert not fine.has_errors and fine.trains[0].ratios[0].g == sympy.Rational(-1, 2)

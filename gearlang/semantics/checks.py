@@ -277,9 +277,11 @@ def _analyses(train: m.Train, diagnostics: Diagnostics) -> None:
         for body in analysis.outputs:
             if rigid(body) in ends:
                 other = ends[rigid(body)]
+                # one name twice is a slip; two joined names may be meant (a shaft and its gear)
+                make = error if other == body else warning
                 what = (f"`{body}` is both an input and an output" if other == body else
                         f"`{other}` and `{body}` are joined (one body): it is both an input and an output")
-                diagnostics.add(error(
+                diagnostics.add(make(
                     "same-input-output", what, analysis.span,
                     help="the ratio of a member to itself is 1; name another output"))
         moving = {rigid(b): b for b in analysis.inputs + analysis.outputs}

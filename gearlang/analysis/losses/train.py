@@ -27,8 +27,13 @@ NOT_FOLLOWING = "the output does not follow from the input with those members he
 
 def analyze_losses(train: Train, analysis: Any = None) -> tuple[list[Efficiency], list[Diagnostic]]:
     """Efficiency of every block and state of a train with mesh losses (seed §1.8, §1.17)."""
-    if not has_losses(train):
-        return [], []
+    if not has_losses(train):   # said where a block asks for the table, else nothing to say
+        return [], [note("no-loss-data", "this block asks for the efficiency table, but no mesh has an "
+                         "`efficiency` or a `friction`: every mesh is ideal (eta = 1)", block.span,
+                         help=f"give the meshes their losses, e.g. `mesh {first.a} -- {first.b} "
+                              "(efficiency = 0.98)` or `(friction = 0.05)`")
+                    for block in train.analyses if "efficiency" in block.tables
+                    for first in train.meshes[:1]]
     etas, diagnostics = mesh_efficiencies(train, getattr(analysis, "pairs", ()) or ())
     if len(etas) < len(train.meshes):   # a mesh's eta is unknown: its diagnostic says why
         return [], diagnostics
