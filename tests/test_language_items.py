@@ -412,3 +412,15 @@ def test_a_gear_that_slides_or_a_rack_that_turns_is_an_error() -> None:
     turning = text.replace("gear bar", "rack bar").replace("prismatic bar -> bed", "revolute bar -> bed")
     (r,) = [d for d in compile_text(turning).diagnostics if d.code == "joint-kind-mismatch"]
     assert r.help == "joint it with `prismatic bar -> bed`"
+
+
+def test_a_module_mismatch_with_a_component_gear_suggests_its_module() -> None:
+    # the component sets its own module 3mm: "set it once on the train" could not fix it
+    text = ("component stage(p, w) {\n    port input, output\n    ground frame\n    module 3mm\n"
+            "    gear input (teeth = p)\n    gear output (teeth = w)\n    revolute input, output -> frame\n"
+            "    mesh input -- output\n}\ntrain t {\n    module 2mm\n    ground frame\n"
+            "    set s = stage(20, 40)\n    gear x (teeth = 20)\n    revolute x -> frame\n    mesh x -- s.input\n}\n")
+    (d,) = [d for d in compile_text(text).diagnostics if d.code == "mesh-module-mismatch"]
+    assert d.help == "give `x` the module of `s.input` with the attribute `module = 3mm`, or give both the same one"
+    fixed = text.replace("gear x (teeth = 20)", "gear x (teeth = 20, module = 3mm)")
+    assert "mesh-module-mismatch" not in [x.code for x in compile_text(fixed).diagnostics]

@@ -250,6 +250,12 @@ def _show(key: str, value: sympy.Expr) -> str:
     return f"{sympy.nsimplify(to_deg(value))} deg"
 
 
+def _literal(key: str, value: sympy.Expr) -> str:
+    """The value as the user writes it: `2.5mm`, `14.5deg` (not 5/2mm, which reads 5/(2mm))."""
+    number = float(to_mm(value) if key == "module" else to_deg(value))
+    return f"{number:.10g}{'mm' if key == 'module' else 'deg'}"
+
+
 def _same(train, mesh, a: m.Gear, b: m.Gear, key: str, va, vb, diagnostics: Diagnostics) -> None:
     na, nb = _number(train, va), _number(train, vb)
     if na is None or nb is None or na == nb or sympy.simplify(na - nb) == 0:
@@ -261,8 +267,8 @@ def _same(train, mesh, a: m.Gear, b: m.Gear, key: str, va, vb, diagnostics: Diag
         label="these gears cannot mesh",
         labels=tuple(Label(g.attribute_spans[key], f"`{g.name}` has {key.replace('_', ' ')} {_show(key, n)}")
                      for g, n in ((a, na), (b, nb)) if key in g.attribute_spans),
-        help=f"give both gears the same {key.replace('_', ' ')}, or set it once on the train "
-             f"with `{key} {'2mm' if key == 'module' else '20deg'}`"))
+        help=f"give `{a.name}` the {key.replace('_', ' ')} of `{b.name}` with the attribute "
+             f"`{key} = {_literal(key, nb)}`, or give both the same one"))
 
 
 def _analyses(train: m.Train, diagnostics: Diagnostics) -> None:
