@@ -366,6 +366,22 @@ class Train:
             return name
         return self.gears[name].body
 
+    def rigid_groups(self) -> dict[str, str]:
+        """Each body's representative once `join` has made rigid groups of them (union-find)."""
+        parent: dict[str, str] = {}
+
+        def find(body: str) -> str:
+            while parent.get(body, body) != body:
+                body = parent[body]
+            return body
+
+        for join in self.joins:
+            first = find(join.bodies[0])
+            for other in join.bodies[1:]:
+                if (root := find(other)) != first:
+                    parent[root] = first
+        return {b: find(b) for b in set(self.bodies) | set(parent)}
+
     def symbols(self) -> dict[str, sympy.Symbol]:
         """The free parameters: symbols with no value."""
         return {p.name: p.symbol for p in self.params.values() if p.value is None}

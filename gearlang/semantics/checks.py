@@ -363,17 +363,5 @@ def _brakes(train: m.Train, diagnostics: Diagnostics) -> None:
 
 def _rigid_bodies(train: m.Train) -> Callable[[str], str]:
     """Each body's representative once `join` has made rigid groups of them."""
-    parent: dict[str, str] = {}
-
-    def find(body: str) -> str:
-        while parent.get(body, body) != body:
-            body = parent[body]
-        return body
-
-    for join in train.joins:
-        first = find(join.bodies[0])
-        for other in join.bodies[1:]:
-            root = find(other)
-            if root != first:
-                parent[root] = first
-    return find
+    groups = train.rigid_groups()
+    return lambda body: groups.get(body, body)

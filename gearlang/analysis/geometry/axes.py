@@ -14,27 +14,9 @@ from gearlang.model import Joint, JointKind, Mesh, Train
 Expr = sympy.Expr
 
 
-def _joined(train: Train) -> dict[str, str]:
-    """Union-find of `join`ed bodies: body -> representative."""
-    parent: dict[str, str] = {}
-
-    def find(b: str) -> str:
-        while parent.get(b, b) != b:
-            b = parent[b]
-        return b
-
-    for join in train.joins:
-        first = find(join.bodies[0])
-        for other in join.bodies[1:]:
-            root = find(other)
-            if root != first:
-                parent[root] = first
-    return {b: find(b) for b in set(train.bodies) | set(parent)}
-
-
 def revolute_of(train: Train, body: str) -> Joint | None:
     """The revolute joint `body` (or a body joined to it) turns on."""
-    reps = _joined(train)
+    reps = train.rigid_groups()
     rep = reps.get(body, body)
     for joint in train.joints:
         if joint.kind is JointKind.REVOLUTE and reps.get(joint.body, joint.body) == rep:
@@ -43,7 +25,7 @@ def revolute_of(train: Train, body: str) -> Joint | None:
 
 
 def joint_of(train: Train, body: str) -> Joint | None:
-    reps = _joined(train)
+    reps = train.rigid_groups()
     rep = reps.get(body, body)
     for joint in train.joints:
         if reps.get(joint.body, joint.body) == rep:
@@ -56,7 +38,7 @@ def axis_key(train: Train, body: str, depth: int = 0) -> tuple:
 
     On the ground a missing `at` means the main axis (the origin); on a moving base
     (a carrier) it means a place the geometry decides, distinct for each body."""
-    reps = _joined(train)
+    reps = train.rigid_groups()
     rep = reps.get(body, body)
     joint = revolute_of(train, body)
     if joint is None or depth > 8:
