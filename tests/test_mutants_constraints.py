@@ -117,7 +117,7 @@ def test_three_rings_on_one_planet_each_meet_the_first_at_every_planet() -> None
     whole = set(fergusson.exact.args) if isinstance(fergusson.exact, sympy.And) else {fergusson.exact}
     assert {c.args[0] for c in whole} == {sympy.Rational(4, 3), sympy.Integer(2)}
     (error,) = [d for d in diagnostics if d.code == "fergusson-assembly"]
-    assert error.message == "3 identical planets cannot mesh both rings of `arm`"
+    assert error.message == "3 identical planets cannot mesh all three rings of `arm`"
     assert error.severity.value == "error" and error.notes == (fergusson.detail,)
 
 
