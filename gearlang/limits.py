@@ -62,8 +62,11 @@ def with_overrides(overrides: list[str], base: Limits | None = None) -> Limits:
     for item in overrides:
         name, sep, raw = item.partition("=")
         name = name.strip().replace("-", "_")
-        if not sep or name not in fields:
+        if name not in fields:
             raise ValueError(f"unknown limit {name!r}; limits: {', '.join(fields)}")
+        if not sep:
+            default = getattr(limits, name)
+            raise ValueError(f"--limit {name} needs a value: --limit {name}={default * 2:g} (now {default:g})")
         try:
             value: int | float = float(raw) if fields[name] == "float" else int(raw)
         except ValueError:

@@ -177,3 +177,41 @@ def test_a_domain_list_holding_a_free_param_is_bad_domain() -> None:
     found = [d for d in compile_text(text, "d.gear").diagnostics if d.code == "bad-domain"]
     assert [(d.message, d.span.line, d.span.column, d.span.text) for d in found] == [
         ("the values of `n` must be numbers of one kind", 2, 16, "k")]
+
+
+PAIR_SEARCH = """param N in 20..24
+train t {{
+    module 1mm
+    ground frame
+    gear a (teeth = 20)
+    gear b (teeth = N)
+    revolute a, b -> frame
+    mesh a -- b
+    {analyze}
+    search {{ minimize speed(b) }}
+}}
+"""
+
+
+def test_an_objective_no_design_can_measure_is_an_error_not_a_crash(tmp_path: Path, capsys) -> None:
+    # no `drive`: speed(b) has no value in any design (it was an internal error, exit 3)
+    code, err = _search(tmp_path, PAIR_SEARCH.format(analyze=""), capsys)
+    assert code == 1 and "error[objective-unavailable]" in err and "internal-error" not in err
+    assert "`analyze { input a  output b  drive a = 1500rpm, 20N*m }`" in err
+    # with that block: w_b = -w_a 20/N, so the least speed (most negative) is N = 20, -1500 rpm
+    spec = tmp_path / "driven.gear"
+    spec.write_text(PAIR_SEARCH.format(analyze="analyze { input a  output b  drive a = 1500rpm, 20N*m }"))
+    code = main(["search", str(spec), "--format", "json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and data["candidates"][0]["params"]["N"] == 20
+
+
+def test_write_onto_a_file_and_a_limit_without_value_are_usage_errors(tmp_path: Path, capsys) -> None:
+    spec = tmp_path / "spec.gear"
+    spec.write_text(PLANETARY.format(domain="in 12..40", extra=""))
+    (tmp_path / "afile").write_text("")
+    assert main(["search", str(spec), "--write", str(tmp_path / "afile")]) == 2   # was exit 3 after the sweep
+    assert "--write takes a folder" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        main(["check", "--limit", "teeth", str(spec)])
+    assert exc.value.code == 2 and "--limit teeth needs a value: --limit teeth=" in capsys.readouterr().err

@@ -101,8 +101,12 @@ def _motion(field_name: str) -> Callable[[Measure, Train, Any], Expr]:
         (body,) = _bodies(measure, 1)
         motions = getattr(analysis, "motions", None) or []
         if not motions:
+            driven = (train.analyses[0].inputs[0] if train.analyses and train.analyses[0].inputs else
+                      next((j.body for j in train.joints if j.body != body), body))
+            where = "to the `analyze` block" if train.analyses else \
+                f"in an `analyze` block: `analyze {{ input {driven}  output {body}  drive {driven} = 1500rpm, 20N*m }}`"
             raise Unavailable(f"`{measure.function}` needs `drive` conditions in an `analyze` block",
-                              help="add e.g. `drive sun = 1500rpm, 20N*m` to the `analyze` block")
+                              help=f"add e.g. `drive {driven} = 1500rpm, 20N*m` {where}")
         block, state = measure.option("block"), measure.option("state")
         if block is not None and not any(m.block == block for m in motions):
             raise Unavailable(f"no `analyze` block {block} with `drive` lines", "error")

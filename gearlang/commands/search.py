@@ -126,6 +126,10 @@ def run(args: argparse.Namespace) -> int:
     if (args.keep is not None and args.keep < 1) or (args.workers is not None and args.workers < 1):
         sys.stderr.write("gearlang search: error: --keep and --workers take a positive number\n")
         return EXIT_USAGE
+    if args.write and Path(args.write).exists() and not Path(args.write).is_dir():   # before the sweep
+        sys.stderr.write(f"gearlang search: error: --write takes a folder for the designs; {args.write!r} "
+                         "is a file\n")
+        return EXIT_USAGE
     diagnostics: list[Diagnostic] = []
     try:
         compilation = compile_input(args.file, include_paths(args))
@@ -167,6 +171,9 @@ def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic],
     try:
         with _Bar(bar_on, forced=choice == "always") as bar:
             result = search(train, problem, workers=args.workers, scheduler=args.scheduler, progress=bar)
+    except SearchError as exc:   # found while the designs were analysed (an objective's measure)
+        sys.stderr.write(render_all(diagnostics + exc.diagnostics, colour))
+        return EXIT_ERRORS
     except SchedulerUnreachable as exc:
         sys.stderr.write(render_all([error(
             "scheduler-unreachable", f"cannot reach a Dask scheduler at `{exc.address}`: "

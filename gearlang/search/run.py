@@ -21,10 +21,10 @@ import sympy
 
 from gearlang.analysis import requirements as req
 from gearlang.analysis.api import analyze_train, run_hooks
-from gearlang.diagnostics import Severity
+from gearlang.diagnostics import Severity, error
 from gearlang.exact import as_expr
 from gearlang.model import Train
-from gearlang.search.compile import Problem
+from gearlang.search.compile import Problem, SearchError
 from gearlang.search.engine import Candidate, ChunkResult, evaluate_chunk, kernels, rank, trim
 
 Progress = Callable[[int, int, "Candidate | None", "Problem"], None]
@@ -80,7 +80,12 @@ def verify(train: Train, problem: Problem, candidate: Candidate, front: int) -> 
         return None
     objectives = []
     for objective in bound.search.objectives if bound.search else ():
-        values = {s: as_expr(req.READERS[m.function](m, bound, analysis)) for s, m in objective.measures}
+        try:
+            values = {s: as_expr(req.READERS[m.function](m, bound, analysis)) for s, m in objective.measures}
+        except req.Unavailable as exc:   # not a candidate's fault: no design can be measured
+            raise SearchError([error(
+                "objective-unavailable", f"cannot measure `{objective.text}`: {exc}", objective.span,
+                help=exc.help or "search for a measure this train's analysis gives")]) from None
         objectives.append((objective.text, objective.sense,
                            as_expr(bound.bind(as_expr(objective.expr.xreplace(values))))))
     ratios = [_ratio_json(r) for r in analysis.ratios]
