@@ -295,3 +295,17 @@ def test_a_tolerance_of_another_kind_is_a_unit_mismatch() -> None:
     assert r.satisfied is False
     (r,), _ = run("require center_distance(a -- b) == 60.05mm +- 0.1mm")
     assert r.satisfied is True
+
+
+@pytest.mark.parametrize("measure, message, fix", [
+    ("ratio(a -> b, sate = 1)", "`ratio` has no option `sate`", "did you mean `state`?"),
+    ("ratio(a -> b, block = 7)", "`ratio` has no option `block`", "its options: `held`, `hold`, `state`"),
+    ("teeth(b, block = 7)", "`teeth` has no option `block`", "`teeth` takes no options"),
+    ("speed(b, block = 1, held = [a])", "`speed` has no option `held`", "its options: `block`, `state`"),
+    ("ratio(a -> b, held = [a], held = [b])", "`held` is given twice", "give it once"),
+])
+def test_a_measure_option_it_does_not_read_or_reads_twice_is_an_error(measure: str, message: str, fix: str) -> None:
+    # each was dropped or decided silently: `held = [a], held = [b]` held only a and passed
+    text = PAIR.format(module="module 2mm", drive="drive a = 100rpm", req=f"require {measure} == 1", za=20)
+    (d,) = [d for d in compile_text(text).diagnostics if d.code == "wrong-arguments"]
+    assert (d.message, d.help) == (message, fix)

@@ -18,6 +18,11 @@ from gearlang.syntax import ast
 MEASURE_KINDS: dict[str, str] = {"center_distance": "length", "speed": "speed", "torque": "torque",
                                  "power": "power"}
 """The kind of quantity each measure is; the rest (g, i, mobility, teeth, ...) are bare numbers."""
+MEASURE_OPTIONS: dict[str, tuple[str, ...]] = {
+    **dict.fromkeys(("ratio", "g", "reduction", "i"), ("held", "hold", "state")),
+    **dict.fromkeys(("speed", "torque", "power"), ("block", "state")),
+}
+"""The named options each measure reads (gearlang.analysis.measures); the others take none."""
 _UNIT_OF = {"length": "mm", "speed": "rpm", "torque": "N*m", "power": "W", "count": ""}
 
 
@@ -149,7 +154,21 @@ class RequirementBuilder:
                 else:
                     args.extend([a.qualified, b.qualified])
             elif isinstance(arg, ast.ArgNamed):
-                value = self._option(arg.name.text, arg.expr)
+                name = arg.name.text
+                allowed = MEASURE_OPTIONS.get(node.func.text, ())
+                if name not in allowed or any(n == name or {n, name} == {"held", "hold"} for n, _ in options):
+                    given = name in allowed
+                    self.diagnostics.add(error(
+                        "wrong-arguments", (f"`{name}` is given twice" if name in ("held", "state", "block")
+                                            or not any(n == "held" for n, _ in options)
+                                            else "`held` is given twice (`hold` is the same option)") if given else
+                        f"`{node.func.text}` has no option `{name}`", arg.name.span,
+                        label="given before" if given else "not an option of this measure",
+                        help="give it once" if given else (did_you_mean(name, allowed) or (
+                            "its options: " + ", ".join(f"`{o}`" for o in allowed) if allowed else
+                            f"`{node.func.text}` takes no options"))))
+                    return None
+                value = self._option(name, arg.expr)
                 if value is None:
                     return None
                 options.append((arg.name.text, value))
