@@ -234,3 +234,19 @@ def test_deep_nesting_formats_or_is_a_diagnostic() -> None:
     with pytest.raises(GearlangError) as caught:
         format_source("param a = " + "-" * 1000 + "1\n")
     assert [d.code for d in caught.value.diagnostics] == ["nesting-too-deep"]
+
+
+@pytest.mark.parametrize("name", ["examples/seed/three_link.gear", "examples/seed/compound_idler.gear",
+                                  "examples/planetary_search.gear"])
+def test_formatting_changes_no_report(name: str, tmp_path: Path) -> None:
+    """The JSON report of a formatted spec is the original's: `fmt`'s alignment padding in a
+    `require` or an objective once reached the reports' requirement text."""
+    import json
+
+    from gearlang.analysis.api import analyze
+    from gearlang.report import report
+
+    text = (ROOT / name).read_text(encoding="utf-8")
+    formatted = format_source(text)
+    before, after = (json.loads(report(analyze(t), "json", "spec.gear")) for t in (text, formatted))
+    assert after == before

@@ -87,8 +87,8 @@ def _text(requirement: Requirement) -> str:
     text = requirement.span.text.strip() if requirement.span is not None else ""
     if text.startswith("require"):
         text = text[len("require"):].strip()
-    if text:
-        return text
+    if text:   # one space between words: `gearlang fmt`'s alignment is layout, not the text shown
+        return " ".join(text.split())
     if requirement.kind == "check":
         return f"{requirement.check}" + (f"({', '.join(requirement.check_args)})" if requirement.check_args else "")
     return f"{_side_text(requirement.left)} {requirement.op} {_side_text(requirement.right)}"

@@ -125,5 +125,5 @@ def build_search(block: ast.SearchBlock, ctx: Context, evaluate: Evaluator,
             ok = False
             continue
         objectives.append(m.Objective(item.key.text, value.expr, tuple(reader.measures),
-                                      item.value.span.text, value.kind, item.span))
+                                      " ".join(item.value.span.text.split()), value.kind, item.span))
     return m.Search(tuple(objectives), keep, block.span) if ok else None
