@@ -231,3 +231,39 @@ def test_a_state_that_fixes_the_input_while_the_train_still_turns_locks_it():
     assert "`input`" in lock.message
     (state,) = result.train().states[:1]
     assert (state.name, state.mobility, state.verdict, state.ratio) == ("hold", 1, "locks", None)
+
+
+NEUTRAL_DRIVEN = """import std.planetary.simple_planetary
+train two_speed {{
+    module 2mm
+    ground case
+    shaft  input, output
+    set ps = simple_planetary(sun = 30, ring = 72, planets = 3)
+    revolute input -> case
+    join input, ps.sun
+    join output, ps.carrier
+    brake  low_brake : ps.ring
+    clutch lock_up   : ps.ring -- ps.sun
+    states {{ {states} }}
+    analyze {{ input input  output output  states all  drive input = 1500rpm, 10N*m }}
+}}
+"""
+
+
+def test_a_driven_block_skips_the_neutral_and_names_a_failing_state() -> None:
+    """`states all` with a drive: the neutral leaves the output free by design, so it gets no
+    drive and no error (it was drive-mismatch naming no state). By hand (Willis, ring held):
+    low g = 30/102 = 5/17, 1500 rpm in -> 441.18 rpm out, torque -10 * 17/5 = -34 N*m; high
+    (locked up) g = 1."""
+    from gearlang.analysis.api import analyze
+
+    result = analyze(NEUTRAL_DRIVEN.format(states="neutral :   low : low_brake   high : lock_up"))
+    assert not result.has_errors, [d.message for d in result.diagnostics if d.severity.value == "error"]
+    out = {m.state: m for m in result.trains[0].motions if m.body == "output"}
+    assert set(out) == {"low", "high"}
+    assert out["low"].speed == 1500 * sympy.pi / 30 * sympy.Rational(5, 17) and out["low"].torque == -34
+    assert out["high"].speed == 1500 * sympy.pi / 30
+    # a state that locks the train: its drive error says which state
+    locked = analyze(NEUTRAL_DRIVEN.format(states="low : low_brake   both : low_brake, lock_up"))
+    (d,) = [d for d in locked.diagnostics if d.code == "drive-mismatch"]
+    assert d.message.startswith("in state `both`, the drive speeds do not fit the train")

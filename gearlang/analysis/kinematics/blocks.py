@@ -203,5 +203,8 @@ def block_drives(engine: Engine, block: Analysis, index: int
         engaged = engine.state_engaged(name)
         moving, diags = motions(engine.symbolic, engine.exact_closure, block, engaged)
         out.extend(dataclasses.replace(m, block=index, state=name) for m in moving)
-        diagnostics.extend(diags)
+        if name is not None and not engaged and not moving:
+            continue   # a neutral (`neutral :`) leaves the output free by design: no drive there
+        diagnostics.extend(dataclasses.replace(d, message=f"in state `{name}`, {d.message}") if name else d
+                           for d in diags)
     return out, diagnostics
