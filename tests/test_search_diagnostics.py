@@ -215,3 +215,19 @@ def test_write_onto_a_file_and_a_limit_without_value_are_usage_errors(tmp_path: 
     with pytest.raises(SystemExit) as exc:
         main(["check", "--limit", "teeth", str(spec)])
     assert exc.value.code == 2 and "--limit teeth needs a value: --limit teeth=" in capsys.readouterr().err
+
+
+def test_a_domain_of_angles_is_searched_and_written_exactly(tmp_path: Path, capsys) -> None:
+    # it was an internal error (sympy.Float of 29*pi/360). By hand, 20/40 at module 2: the
+    # smaller pressure angle has the longer path of contact, so 14.5 deg ranks first.
+    spec = tmp_path / "pair.gear"
+    spec.write_text("param alpha in [14.5deg, 20deg]\ntrain pair {\n    module 2mm\n    pressure_angle alpha\n"
+                    "    ground frame\n    gear a (teeth = 20)\n    gear b (teeth = 40)\n"
+                    "    revolute a, b -> frame\n    mesh a -- b\n    search { maximize contact_ratio(a -- b) }\n}\n")
+    assert main(["search", str(spec), "--format", "json", "--write", str(tmp_path / "out")]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["params"][0]["unit"] == "deg"
+    assert [round(c["params"]["alpha"], 9) for c in data["candidates"]] == [14.5, 20.0]
+    written = sorted((tmp_path / "out").glob("*.gear"))
+    assert "param alpha = 14.5deg" in written[0].read_text()
+    assert main(["check", str(written[0])]) == 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -25,10 +26,17 @@ def _number(value: Fraction) -> int | float:
     return int(value) if value.denominator == 1 else float(value)
 
 
+DISPLAY = {"length": (1000, "mm"), "angle": (180 / math.pi, "deg"), "speed": (30 / math.pi, "rpm")}
+"""How reports show a kind: SI value times the factor, with the unit users write."""
+
+
 def _display(value: Fraction, unit: str) -> tuple[int | float, str]:
-    """A searched value in the units reports use (lengths in mm)."""
+    """A searched value in the units reports use (lengths in mm, angles in deg, speeds in rpm)."""
     if unit == "length":
         return _number(value * 1000), "mm"
+    if unit in DISPLAY:
+        factor, suffix = DISPLAY[unit]
+        return float(value) * factor, suffix
     return _number(value), "" if unit == "count" else SI_SUFFIX.get(unit, unit)
 
 
@@ -59,7 +67,8 @@ def to_json(result: SearchResult, problem: Problem, file: str, diagnostics: list
         "params": [{"name": a.name, "size": a.size, "unit": _display(Fraction(1), a.domain.unit)[1]}
                    for a in problem.space.axes],
         "objectives": [{"text": o.text, "sense": o.sense,
-                        "unit": "mm" if o.unit == "length" else ("" if o.unit == "count" else o.unit)}
+                        "unit": "mm" if o.unit == "length" else ("" if o.unit == "count" else
+                                                                  SI_SUFFIX.get(o.unit, o.unit))}
                        for o in problem.objectives],
         "keep": problem.keep, "interrupted": result.interrupted, "workers": result.workers,
         "seconds": round(result.seconds, 3), "notes": result.notes,
@@ -129,9 +138,12 @@ def _value_text(value: Fraction, unit: str) -> str:
 
 
 def _objective_text(value: sympy.Expr, unit: str) -> str:
+    if unit in ("angle", "speed") and value.is_number:
+        factor, suffix = DISPLAY[unit]
+        return f"{float(value) * factor:.6g}{suffix}"
     scale = 1000 if unit == "length" else 1
     value = value * scale
-    suffix = "mm" if unit == "length" else ""
+    suffix = "mm" if unit == "length" else "" if unit == "count" else SI_SUFFIX.get(unit, "")
     if value.is_Integer:
         return f"{value}{suffix}"
     if value.is_Rational and value.q < 1000:
@@ -159,6 +171,16 @@ def literal(value: Fraction, unit: str) -> str:
     return f"{fraction}*1{suffix}" if suffix else fraction
 
 
+def _exact_literal(problem: Problem, name: str, value: Fraction, unit: str) -> str:
+    """A listed angle the sweep approximated is written as the listed value (`14.5deg`)."""
+    axis = next(a for a in problem.space.axes if a.name == name)
+    if unit == "angle" and axis.exact is not None and value in axis.exact:
+        degrees = sympy.nsimplify(axis.domain.items[axis.exact.index(value)] * 180 / sympy.pi)
+        if degrees.is_Rational:
+            return literal(Fraction(int(degrees.p), int(degrees.q)), "count") + "deg"
+    return literal(value, unit)
+
+
 def filled_source(text: str, train: Train, problem: Problem, design: Design, rank_number: int,
                   path: str) -> tuple[str, list[str]]:
     """The spec with `param X in ...` replaced by `param X = value`; names it could not fill
@@ -172,7 +194,8 @@ def filled_source(text: str, train: Train, problem: Problem, design: Design, ran
             missing.append(name)
             continue
         description = f' "{param.description}"' if param.description else ""
-        edits.append((param.span.start, param.span.end, f"param {name} = {literal(value, units[name])}{description}"))
+        edits.append((param.span.start, param.span.end,
+                      f"param {name} = {_exact_literal(problem, name, value, units[name])}{description}"))
     for start, end, new in sorted(edits, reverse=True):
         text = text[:start] + new + text[end:]
     shown = ", ".join(f"{t} = {_objective_text(v, o.unit)}" for (t, _, v), o in zip(design.objectives, problem.objectives))

@@ -63,8 +63,10 @@ def bind(train: Train, problem: Problem, values: tuple[Fraction, ...]) -> Train:
     """The train with each searched parameter given its value."""
     params = dict(train.params)
     for a, v in zip(problem.space.axes, values):
-        params[a.name] = dataclasses.replace(params[a.name], value=sympy.Rational(v.numerator, v.denominator),
-                                             domain=None)
+        # a listed value the sweep could only approximate (20deg = pi/9) is bound exactly
+        exact = (a.domain.items[a.exact.index(v)] if a.exact is not None and v in a.exact
+                 else sympy.Rational(v.numerator, v.denominator))
+        params[a.name] = dataclasses.replace(params[a.name], value=exact, domain=None)
     return dataclasses.replace(train, params=params)
 
 

@@ -64,7 +64,7 @@ def axis(param: Param) -> Axis:
     exact = None
     if domain.kind == "items":
         exact = tuple(Fraction(int(sympy.fraction(v)[0]), int(sympy.fraction(v)[1]))
-                      if v.is_Rational else Fraction(str(sympy.Float(v, 30))) for v in domain.items)
+                      if v.is_Rational else Fraction(str(sympy.N(v, 30))) for v in domain.items)
     return Axis(param.name, param.symbol, domain, exact)
 
 
