@@ -231,3 +231,17 @@ def test_a_domain_of_angles_is_searched_and_written_exactly(tmp_path: Path, caps
     written = sorted((tmp_path / "out").glob("*.gear"))
     assert "param alpha = 14.5deg" in written[0].read_text()
     assert main(["check", str(written[0])]) == 0
+
+
+def test_a_searched_drive_speed_is_swept(tmp_path: Path, capsys) -> None:
+    # w_b = -w/2 (20 drives 40) >= -1200 rpm holds for w <= 2400 rpm: 1000 and 2000 rpm
+    # (it was nothing-to-search, "every value here is fixed", with `w` in a domain)
+    spec = tmp_path / "pair.gear"
+    spec.write_text("param w in [1000rpm, 2000rpm, 3000rpm]\ntrain pair {\n    module 2mm\n    ground frame\n"
+                    "    gear a (teeth = 20)\n    gear b (teeth = 40)\n    revolute a, b -> frame\n    mesh a -- b\n"
+                    "    analyze { input a  output b  drive a = w }\n    require speed(b) >= -1200rpm\n"
+                    "    search { keep 3 }\n}\n")
+    assert main(["search", str(spec), "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["params"][0]["unit"] == "rpm"
+    assert sorted(round(c["params"]["w"], 9) for c in data["candidates"]) == [1000.0, 2000.0]

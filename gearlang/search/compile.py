@@ -86,7 +86,7 @@ class SearchError(Exception):
 
 
 def used_symbols(train: Train) -> set[sympy.Symbol]:
-    """The parameter symbols the train's bodies, meshes, requirements and objectives read."""
+    """The parameter symbols the train's bodies, meshes, drives, requirements and objectives read."""
     found: set[sympy.Symbol] = set()
 
     def add(value: Any) -> None:
@@ -112,6 +112,9 @@ def used_symbols(train: Train) -> set[sympy.Symbol]:
             add(mesh.transmission.expr)
     for requirement in train.requirements:
         add((requirement.left, requirement.right, requirement.tolerance))
+    for block in train.analyses:   # a searched drive speed or torque (`drive a = w`)
+        for drive in block.drives:
+            add((drive.speed, drive.torque))
     if train.search is not None:
         for objective in train.search.objectives:
             add(objective.expr)
