@@ -245,3 +245,18 @@ def test_a_searched_drive_speed_is_swept(tmp_path: Path, capsys) -> None:
     data = json.loads(capsys.readouterr().out)
     assert data["params"][0]["unit"] == "rpm"
     assert sorted(round(c["params"]["w"], 9) for c in data["candidates"]) == [1000.0, 2000.0]
+
+
+def test_a_designs_ratios_name_each_state_once(tmp_path: Path, capsys) -> None:
+    # low: ring braked, g = S/(S + 72) = 24/96 = 1/4 at S = 24; high: locked up, g = 1
+    spec = tmp_path / "box.gear"
+    spec.write_text("import std.planetary.simple_planetary\nparam S in 20..24\ntrain two_speed {\n"
+                    "    module 2mm\n    ground case\n    shaft  input, output\n"
+                    "    set ps = simple_planetary(sun = S, ring = 72, planets = 3)\n    revolute input -> case\n"
+                    "    join input, ps.sun\n    join output, ps.carrier\n    brake  low_brake : ps.ring\n"
+                    "    clutch lock_up   : ps.ring -- ps.sun\n    states { low : low_brake   high : lock_up }\n"
+                    "    analyze { input input  output output  states all }\n    search { keep 2 }\n}\n")
+    assert main(["search", str(spec), "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    best = next(c for c in data["candidates"] if c["params"]["S"] == 24)
+    assert [(r["state"], r["g"]) for r in best["ratios"]] == [("low", "1/4"), ("high", "1")]

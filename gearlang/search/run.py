@@ -90,8 +90,11 @@ def verify(train: Train, problem: Problem, candidate: Candidate, front: int) -> 
                 help=exc.help or "search for a measure this train's analysis gives")]) from None
         objectives.append((objective.text, objective.sense,
                            as_expr(bound.bind(as_expr(objective.expr.xreplace(values))))))
-    ratios = [_ratio_json(r) for r in analysis.ratios]
-    ratios += [_ratio_json(s.ratio) for s in analysis.states if s.ratio is not None]
+    ratios = []   # a block's ratio in a state is also that state's: each once
+    for ratio in [_ratio_json(r) for r in analysis.ratios] + \
+            [_ratio_json(s.ratio) for s in analysis.states if s.ratio is not None]:
+        if ratio not in ratios:
+            ratios.append(ratio)
     return Design({a.name: v for a, v in zip(problem.space.axes, candidate.values)}, objectives,
                   ratios, front, candidate.index)
 
