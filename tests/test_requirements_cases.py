@@ -309,3 +309,19 @@ def test_a_measure_option_it_does_not_read_or_reads_twice_is_an_error(measure: s
     text = PAIR.format(module="module 2mm", drive="drive a = 100rpm", req=f"require {measure} == 1", za=20)
     (d,) = [d for d in compile_text(text).diagnostics if d.code == "wrong-arguments"]
     assert (d.message, d.help) == (message, fix)
+
+
+def test_measured_and_required_values_are_shown_in_the_units_the_spec_writes() -> None:
+    # a 20:40 pair at module 2: a = 60 mm; a at 3000 rpm drives b at -1500 rpm (Eq. 1.1).
+    # The report's table showed SI (3/50, -50*pi) beside a detail in mm and plain numbers.
+    from gearlang.report import report
+
+    result = analyze(PAIR.format(module="module 2mm", drive="drive a = 3000rpm, 10N*m", za=20,
+                                 req="require speed(b) == -1500rpm\n    require center_distance(a -- b) == 60mm"))
+    speed, centre = result.trains[0].requirements
+    assert (speed.shown(speed.measured), centre.shown(centre.measured)) == ("-1500 rpm", "60 mm")
+    assert speed.detail == "measured -1500 rpm, required == -1500 rpm"
+    assert speed.to_json()["unit"] == "rad/s" and centre.to_json()["unit"] == "mm"
+    assert centre.to_json()["measured"]["exact"] == "60"
+    md = report(result, "md", "t.gear")
+    assert "| speed(b) == −1500rpm | −1500 rpm | −1500 rpm | ok |" in md

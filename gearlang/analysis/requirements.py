@@ -59,7 +59,8 @@ class RequirementResult:
     detail: str = ""
     span: Span | None = field(default=None, compare=False)
     unit: str = ""
-    """"m" for a length measure (shown in mm in JSON), else SI as measured."""
+    """The measure's SI unit ("m", "rad/s", "N*m", "W"; "" for a number): lengths are shown
+    in mm (JSON too), speeds in rpm in the text reports."""
     instance: str = ""
     """The component instance a requirement written in a component is about (`front`)."""
 
@@ -79,6 +80,20 @@ class RequirementResult:
         if self.instance:
             data["instance"] = self.instance
         return data
+
+    def shown(self, value: Any) -> Any:
+        """`value` as the text reports show it: exact, in mm or rpm, with its unit."""
+        if not self.unit or value is None or isinstance(value, bool):
+            return value
+        factor, unit = SHOWN[self.unit]
+        x = as_expr(value) * factor
+        return f"{sympy.sstr(x) if x.is_Rational else f'{float(x):.6g}' if x.is_number else sympy.sstr(x)} {unit}"
+
+
+SHOWN: dict[str, tuple[Expr, str]] = {"m": (sympy.Integer(1000), "mm"), "rad/s": (30 / sympy.pi, "rpm"),
+                                      "N*m": (sympy.Integer(1), "N*m"), "W": (sympy.Integer(1), "W")}
+"""SI unit of a measure -> (factor, unit) the text reports show it in."""
+UNIT_OF_MEASURE = {"center_distance": "m", "speed": "rad/s", "torque": "N*m", "power": "W"}
 
 
 # ---------------------------------------------------------------- evaluation
@@ -194,19 +209,19 @@ def _compare(requirement: Requirement, train: Train, analysis: Any) -> tuple[Req
     if tolerance is not None and getattr(requirement, "relative", False):
         bound += f" ({float(share * 100):g}%)"
     detail = f"measured {_number(left)}, required {bound}"
-    lengths = {"center_distance"}
-    unit = "m" if any(isinstance(side, Measure) and side.function in lengths
-                      for side in (requirement.left, requirement.right)) else ""
-    if unit:
-        detail = f"measured {float(left) * 1000:.6g} mm, required {op} {float(right) * 1000:.6g} mm" + (
-            f" +- {float(tolerance) * 1000:.6g} mm" if tolerance is not None else "") \
-            if left.is_number and right.is_number else detail
+    unit = next((UNIT_OF_MEASURE[side.function] for side in (requirement.left, requirement.right)
+                 if isinstance(side, Measure) and side.function in UNIT_OF_MEASURE), "")
+    if unit and left.is_number and right.is_number:   # in mm or rpm, as the spec writes them
+        factor, shown = SHOWN[unit]
+        detail = (f"measured {float(left * factor):.6g} {shown}, required {op} {float(right * factor):.6g} {shown}"
+                  + (f" +- {float(tolerance * factor):.6g} {shown}" if tolerance is not None else ""))
     result = RequirementResult(text, "compare", left, right, op, tolerance, satisfied, detail,
                                requirement.span, unit)
     if satisfied is False:
         hint = failed_help(text, requirement.left, left, right, op, tolerance, _holds)
         return result, [error("requirement-failed", f"requirement `{text}` does not hold",
-                              requirement.span, label=f"measured {_number(left)}", notes=(detail,), help=hint)]
+                              requirement.span, label=f"measured {result.shown(left) if unit else _number(left)}",
+                              notes=(detail,), help=hint)]
     if satisfied is None:
         free = sorted(str(s) for s in (as_expr(left) - as_expr(right)).free_symbols)
         return result, [warning("requirement-undecided",

@@ -87,6 +87,12 @@ def constraints_section(ta: TrainAnalysis) -> Section:
     return section
 
 
+def _shown(requirement: Any, value: Any) -> Any:
+    """A measured or required value in mm or rpm with its unit, where the measure has one."""
+    shown = getattr(requirement, "shown", None)
+    return shown(value) if callable(shown) else value
+
+
 def requirements_section(ta: TrainAnalysis) -> Section:
     """Each `require`: the measured value against the bound."""
     section = Section("Requirements", key="requirements")
@@ -95,8 +101,8 @@ def requirements_section(ta: TrainAnalysis) -> Section:
     rows = []
     for r in ta.requirements:
         rows.append((as_cell(field(r, "text", "description", "name", default="require")),
-                     as_cell(field(r, "value", "measured", "actual")),
-                     as_cell(field(r, "target", "expected", "bound")),
+                     as_cell(_shown(r, field(r, "value", "measured", "actual"))),
+                     as_cell(_shown(r, field(r, "target", "expected", "bound"))),
                      _status(field(r, "satisfied", "ok", "passed")),
                      as_cell(field(r, "detail", default="")) or ""))
     section.table(("requirement", "measured", "required", "status", "detail"), rows)
