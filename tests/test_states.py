@@ -267,3 +267,42 @@ def test_a_driven_block_skips_the_neutral_and_names_a_failing_state() -> None:
     locked = analyze(NEUTRAL_DRIVEN.format(states="low : low_brake   both : low_brake, lock_up"))
     (d,) = [d for d in locked.diagnostics if d.code == "drive-mismatch"]
     assert d.message.startswith("in state `both`, the drive speeds do not fit the train")
+
+
+BOXES = """import std.planetary.simple_planetary
+
+component box(s = 30, r = 72) {{
+    port input, output, low, high, B
+    ground case
+    shaft input, output
+    set ps = simple_planetary(sun = s, ring = r)
+    revolute input, output -> case
+    join input, ps.sun
+    join output, ps.carrier
+    brake  B : ps.ring
+    clutch C : ps.ring -- ps.sun
+    states {{ low : B  high : C }}
+}}
+
+train t {{
+    module 2mm
+    ground frame
+    set g1 = box()
+    set g2 = box(24, 72)
+    join g1.output, g2.input
+    clutch X : g1.input -- g2.output
+    states {{ both_low : g1.B, g2.B }}
+    analyze {{ input g1.input  output g2.output  states both_low }}
+    require ratio(g1.input -> g2.output, state = both_low) == 5/68
+}}
+"""
+
+
+def test_a_trains_states_engage_an_instances_shift_elements():
+    """`states {{ both_low : g1.B, g2.B }}` (it was state-needs-colon at the `.`). By hand
+    (Willis, ring held): g1 low 30/102 = 5/17, g2 low 24/96 = 1/4, in series 5/68."""
+    result = analyze(BOXES.format())
+    assert not result.has_errors, [d.message for d in result.diagnostics if d.severity.value == "error"]
+    (state,) = [s for s in result.train().states if s.name == "both_low"]
+    assert state.engaged == ("g1.B", "g2.B") and state.ratio.g == sympy.Rational(5, 68)
+    assert [r.satisfied for r in result.train().requirements][-1] is True

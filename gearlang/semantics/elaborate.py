@@ -401,10 +401,10 @@ class TrainElaborator:
         for entry in s.entries:
             engaged: list[str] = []
             for element in entry.elements:
-                member = ctx.resolve(ast.Ref((element,), element.span), ("shift",))
+                member = ctx.resolve(element, ("shift",))   # `B`, or an instance's `g1.B`
                 if member is not None:
                     if member.qualified in engaged:
-                        self.diagnostics.add(error("duplicate-member", f"`{element.text}` is listed twice",
+                        self.diagnostics.add(error("duplicate-member", f"`{element.dotted}` is listed twice",
                                                    element.span, help="list each shift element once"))
                         continue
                     engaged.append(member.qualified)

@@ -261,7 +261,7 @@ class BrakeStmt:
 @dataclass(frozen=True, slots=True)
 class StateEntry:
     name: Name
-    elements: tuple[Name, ...]
+    elements: tuple[Ref, ...]
     span: Span
 
 

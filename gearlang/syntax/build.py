@@ -245,12 +245,12 @@ class Builder:
                 entries.append(ast.StateEntry(self.name(e.children[0]), (), self.span(e)))
                 open_entry = True
                 continue
-            names = tuple(self.name(n) for n in e.children)
+            names = tuple(self.ref(n) for n in e.children)   # state_element: a dotted ref
             if not open_entry:  # `first C1`: the colon is missing where `C1` was found
                 after = items[index + 1] if index + 1 < len(items) else None
-                found = self.name(after.children[0]) if after is not None \
+                found = self.ref(after.children[0]).parts[0] if after is not None \
                     and after.data == "state_elements" and len(names) == 1 else None
-                raise GearlangError([self._state_needs_colon(found or names[0], found is not None)])
+                raise GearlangError([self._state_needs_colon(found or names[0].parts[0], found is not None)])
             last = entries[-1]
             entries[-1] = ast.StateEntry(last.name, names, last.span.to(self.span(e)))
             open_entry = False
