@@ -277,7 +277,9 @@ def test_cad_progress_counts_every_unit_and_the_summary_the_true_total(
     assert [t for _, _, t in seen] == sorted(t for _, _, t in seen)    # the total never shrinks
     stages = summary["stage_seconds"]
     assert set(stages) >= {"loading build123d", "compiling and laying out", "building", "checking", "writing"}
-    assert summary["total_seconds"] >= sum(stages.values()) * (1 - 1e-9)
+    # each figure is rounded to the millisecond: the stages' sum may pass the total by half a
+    # millisecond a figure (it did, 8.758 against 8.757 on a fresh clone)
+    assert summary["total_seconds"] >= sum(stages.values()) - 0.0005 * (len(stages) + 1)
     assert summary["total_seconds"] >= summary["build_seconds"]
 
 
