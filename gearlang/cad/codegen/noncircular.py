@@ -14,7 +14,7 @@ import numpy as np
 
 from gearlang.cad.layout.noncircular import driver
 from gearlang.cad.layout.placement import Layout, Placement
-from gearlang.cad.profiles.noncircular import _fourier, outline_pieces
+from gearlang.cad.profiles.noncircular import fourier_series, outline_pieces
 
 NONCIRCULAR_FUNCTIONS = '''
 
@@ -85,7 +85,7 @@ def noncircular_entry(layout: Layout, name: str) -> list[str]:
     """The GEARS entry of noncircular gear `name`."""
     gear = layout.noncircular[name]
     pair = gear.pair
-    _, c = _fourier(pair.g)
+    _, c, _ = fourier_series(pair.g)
     terms = ", ".join(f"({_number(z.real)}, {_number(-z.imag)})" for z in c[1:])
     lines = [f"    {name!r}: dict(",
              f"        face_width={_number(pair.face_width)}, module={_number(pair.module)}, "

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 from scipy.optimize import brentq, newton
@@ -57,6 +57,16 @@ class NoncircularPair:
     def pitch(self) -> float:
         return math.pi * self.module
 
+    def __hash__(self) -> int:
+        return self._hash
+
+    @cached_property
+    def _hash(self) -> int:
+        """The hash, made once: the profile's caches look a pair up thousands of times per
+        gear, and hashing its samples each time cost more than the arithmetic."""
+        return hash((self.g, self.center_distance, self.module, self.teeth, self.turns,
+                     self.pressure_angle, self.addendum, self.dedendum, self.root_fillet, self.face_width))
+
     def teeth_of(self, role: str) -> int:
         return self.teeth if role == "a" else self.teeth // self.turns
 
@@ -71,10 +81,18 @@ class NoncircularGear:
 
 # ------------------------------------------------------------------ g as a Fourier sum
 
-@lru_cache(maxsize=32)
-def _fourier(samples: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
-    """(k, c_k) with f(v) = Re sum c_k e^{i k v}: the trigonometric interpolant of samples
-    at v = 2 pi j / n (the Nyquist term dropped: the interpolant stays real and smooth)."""
+_SERIES: dict[int, tuple[tuple[float, ...], np.ndarray, np.ndarray, np.ndarray]] = {}
+"""fourier_series' results by the identity of their samples (kept alive beside them, so an
+id is never reused while cached): a lookup by value would hash thousands of floats a call."""
+
+
+def fourier_series(samples: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(k, c_k, c_k / (i k)) with f(v) = Re sum c_k e^{i k v}: the trigonometric interpolant
+    of samples at v = 2 pi j / n (the Nyquist term dropped: the interpolant stays real and
+    smooth), and its antiderivative's coefficients (0 at k = 0). Made once per samples."""
+    hit = _SERIES.get(id(samples))
+    if hit is not None and hit[0] is samples:
+        return hit[1:]
     n = len(samples)
     c = np.fft.rfft(np.asarray(samples, dtype=float)) / n
     c[1:] *= 2.0
@@ -82,18 +100,29 @@ def _fourier(samples: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
         c = c[:-1]
     kept = np.nonzero(np.abs(c) > 1e-15 * np.abs(c).max())[0]   # the rest adds nothing
     c = c[: kept[-1] + 1] if kept.size else c[:1]
-    return np.arange(len(c)), c
+    k = np.arange(len(c))
+    periodic = np.where(k > 0, c / np.where(k > 0, 1j * k, 1.0), 0.0)
+    if len(_SERIES) >= 64:
+        _SERIES.pop(next(iter(_SERIES)))
+    _SERIES[id(samples)] = (samples, k, c, periodic)
+    return k, c, periodic
 
 
 def fourier_eval(samples: tuple[float, ...], v: np.ndarray, derivative: int = 0) -> np.ndarray:
     """The interpolant (derivative >= 0) or its antiderivative from 0 (derivative = -1)."""
-    k, c = _fourier(samples)
+    k, c, periodic = fourier_series(samples)
     v = np.asarray(v, dtype=float)
     e = np.exp(1j * np.multiply.outer(v, k))
     if derivative >= 0:
         return np.real(e @ (c * (1j * k) ** derivative))
-    periodic = np.where(k > 0, c / np.where(k > 0, 1j * k, 1.0), 0.0)
-    return np.real(c[0]) * v + np.real(e @ periodic) - np.real(np.sum(periodic))
+    return c[0].real * v + np.real(e @ periodic) - periodic.sum().real
+
+
+def _integral_and_value(samples: tuple[float, ...], v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(antiderivative, interpolant) at v from one table of e^{ikv}: a Newton step needs both."""
+    k, c, periodic = fourier_series(samples)
+    e = np.exp(1j * np.multiply.outer(v, k))
+    return c[0].real * v + np.real(e @ periodic) - periodic.sum().real, np.real(e @ c)
 
 
 def g_of(pair: NoncircularPair, v: np.ndarray, derivative: int = 0) -> np.ndarray:
@@ -143,6 +172,7 @@ def arc_length(pair: NoncircularPair, v: np.ndarray) -> np.ndarray:
     return fourier_eval(_speed_samples(pair), v, -1)
 
 
+@lru_cache(maxsize=64)
 def perimeter(pair: NoncircularPair, role: str) -> float:
     """The pitch curve's length: one input turn (a), 1/turns of it (b)."""
     span = 2 * math.pi if role == "a" else 2 * math.pi / pair.turns
@@ -162,8 +192,10 @@ def v_of_s(pair: NoncircularPair, s: np.ndarray) -> np.ndarray:
     turns, rest = np.divmod(s, length)
     table_s, table_v = _s_table(pair)
     v = np.interp(rest, table_s, table_v)
-    for _ in range(8):
-        step = (arc_length(pair, v) - rest) / _speed(pair, v)
+    samples = _speed_samples(pair)
+    for _ in range(8):   # on the speed's own series: the exact derivative of arc_length
+        arc, speed = _integral_and_value(samples, v)
+        step = (arc - rest) / speed
         v = v - step
         if np.all(np.abs(step) < 1e-14):
             break
