@@ -60,8 +60,16 @@ xdist workers first: a long one that starts last holds the whole run up while th
 core idles (longest-first scheduling). Only the order changes, never what runs."""
 
 
+NEED_TOOLS = ("tests/test_report_layout.py", "tests/test_report_render.py::test_latex_compiles")
+"""Tests that run Chromium or pdflatex, which .ci/run installs in the background while the
+suite starts: handed out last, so they wait for that install (tests/report_checks.py) only
+if it is still going when everything else has run."""
+
+
 def _start_early(item: pytest.Item) -> int:
     nodeid = item.nodeid
+    if nodeid.startswith(NEED_TOOLS):
+        return len(LONGEST_FIRST) + 1
     return next((rank for rank, prefix in enumerate(LONGEST_FIRST) if nodeid.startswith(prefix)),
                 len(LONGEST_FIRST))
 

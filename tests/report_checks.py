@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import html
 import json
+import os
 import re
 import shutil
 import subprocess
+import time
 from pathlib import Path
 
 PROBE = r"""
@@ -48,8 +50,25 @@ WIDTH = 1280
 """The window width the page is laid out at (a desktop browser)."""
 
 
+TOOLS_PENDING = "GEARLANG_TOOLS_PENDING"
+"""Set by .ci/run to a file that appears once its background install of Chromium and TeX has
+ended: the tests start without waiting for it, and the few that need the tools (scheduled
+last, tests/conftest.py) wait here instead."""
+
+
+def _await_tools(patience: float = 1200.0) -> None:
+    done = os.environ.get(TOOLS_PENDING)
+    if not done:
+        return
+    waited = 0.0
+    while not Path(done).exists() and waited < patience:   # an install, not a result, is waited on
+        time.sleep(1.0)
+        waited += 1.0
+
+
 def chromium() -> str | None:
     """The Chromium (or Chrome) executable, or None."""
+    _await_tools()
     for name in ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable"):
         found = shutil.which(name)
         if found:
@@ -86,6 +105,7 @@ def problems(record: dict) -> list[str]:
 
 
 def pdflatex() -> str | None:
+    _await_tools()
     return shutil.which("pdflatex")
 
 

@@ -117,10 +117,11 @@ def test_latex_escapes_user_text():
 
 
 def test_latex_compiles_when_pdflatex_is_installed(derivation, tmp_path):
-    import shutil
     import subprocess
 
-    if shutil.which("pdflatex") is None:
+    from report_checks import pdflatex
+
+    if pdflatex() is None:
         pytest.skip("pdflatex is not installed (the source is checked for balance instead)")
     (tmp_path / "r.tex").write_text(render_latex(derivation), encoding="utf-8")
     run = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "r.tex"],
