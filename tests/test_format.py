@@ -16,13 +16,12 @@ from pathlib import Path
 
 import pytest
 from hypothesis import given, settings, strategies as st
-from hypothesis.extra.lark import from_lark
 
 from gearlang.diagnostics import GearlangError
 from gearlang.source import SourceFile
 from gearlang.syntax.format import _leaves, _parser, format_source, strip_spans
-from gearlang.syntax.parser import build_parser, grammar_file, parse, parser
-from tests.fuzz.generators import any_train
+from gearlang.syntax.parser import parse
+from tests.fuzz.generators import any_train, grammar_sentences
 
 ROOT = Path(__file__).resolve().parent.parent
 _COMMENT = re.compile(r'"(?:[^"\\\n]|\\.)*"|(//[^\n]*|/\*(?:.|\n)*?\*/)')
@@ -143,7 +142,7 @@ def test_generated_specs_with_comments(text: str) -> None:
 
 
 @settings(max_examples=int(os.environ.get("GEARLANG_FUZZ_EXAMPLES", 40)), deadline=None)
-@given(from_lark(build_parser(grammar_file().read_text(encoding="utf-8"), None), start="start"))   # built, not loaded: hypothesis reads .grammar
+@given(grammar_sentences())
 def test_random_grammar_sentences(text: str) -> None:
     try:
         parse(SourceFile.from_text(text))

@@ -17,12 +17,17 @@ analysis error on a generated-valid train is a failure, not a pass.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Callable
 
 from hypothesis import strategies as st
+from hypothesis.extra.lark import from_lark
+from lark import Lark
+
+from gearlang.syntax.parser import build_parser, grammar_file
 
 from tests.fuzz import oracle
 from tests.fuzz.trains import EXTERNAL, INTERNAL, Block, BodyD, GearD, MeshD, TrainD
@@ -264,3 +269,15 @@ def any_train() -> st.SearchStrategy[Spec]:
 FAMILIES: dict[str, Callable[[], st.SearchStrategy[Spec]]] = {
     "compound": compound_train, "planetary": planetary_train, "multiset": multiset_train,
 }
+
+
+@functools.cache
+def grammar_parser() -> Lark:
+    """The parser built from grammar/gearlang.lark, not loaded from the cache (hypothesis
+    reads the grammar's rules, which saved tables drop); built once for every test module."""
+    return build_parser(grammar_file().read_text(encoding="utf-8"), None)
+
+
+def grammar_sentences() -> st.SearchStrategy[str]:
+    """Random sentences of the grammar itself (hypothesis.extra.lark)."""
+    return from_lark(grammar_parser(), start="start")

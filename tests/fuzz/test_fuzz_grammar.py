@@ -8,13 +8,12 @@ grammar has, including those no generator in generators.py writes.
 from __future__ import annotations
 
 from hypothesis import given
-from hypothesis.extra.lark import from_lark
 
+from tests.fuzz.generators import grammar_sentences
 from tests.fuzz.harness import assert_ok, fuzz_settings, run_case
-from gearlang.syntax.parser import build_parser, grammar_file, parser
 
 
 @fuzz_settings(ci=60)    # about 0.1 s per case: hypothesis.extra.lark draws slowly
-@given(from_lark(build_parser(grammar_file().read_text(encoding="utf-8"), None), start="start"))   # built, not loaded: hypothesis reads .grammar
+@given(grammar_sentences())
 def test_grammar_sentences(text: str) -> None:
     assert_ok(run_case(text), text)

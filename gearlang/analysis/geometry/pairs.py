@@ -36,7 +36,9 @@ Expr = sympy.Expr
 def pitch_radii_from_ratio(center: Expr, g: Expr) -> tuple[Expr, Expr]:
     """Eq. 1.5: u_pi = E g/(g - 1), u_po = -E/(g - 1) with signed g = w_o/w_i
     (negative for external pairs). For an internal pair both come out on the same side:
-    |u_po| - |u_pi| = E."""
+    |u_po| - |u_pi| = E. Only a ratio in free params needs `simplify` (16 ms a call)."""
+    if isinstance(g, sympy.Rational):   # a numeric ratio: one exact product each, nothing to simplify
+        return center * (g / (g - 1)), -center / (g - 1)
     return sympy.simplify(center * g / (g - 1)), sympy.simplify(-center / (g - 1))
 
 
@@ -123,8 +125,9 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
               internal: bool, given_e: Expr | None) -> None:
     """External or internal parallel-axis pair (ISO 21771 §5; seed Eq. 1.5, 1.7, 1.13)."""
     sign = -1 if internal else 1
-    reference = sympy.simplify(t2.pitch_radius + sign * t1.pitch_radius) if internal else \
-        sympy.simplify(t1.pitch_radius + t2.pitch_radius)
+    reference = t2.pitch_radius + sign * t1.pitch_radius if internal else t1.pitch_radius + t2.pitch_radius
+    if not isinstance(reference, sympy.Rational):   # helical (1/cos beta) or free teeth: gather the terms
+        reference = sympy.simplify(reference)
     x_sum = (t2.x - t1.x) if internal else (t1.x + t2.x)
     z_sum = (t2.teeth - t1.teeth) if internal else (t1.teeth + t2.teeth)
     pair.add("reference_center_distance", "a", "reference centre distance (z1 +/- z2) m_t / 2", reference, "mm")
