@@ -9,7 +9,6 @@ pitch-line-speed.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import replace
 from typing import Any, Iterable
@@ -225,8 +224,8 @@ def _interference(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic
                 help=f"give `{mine.name}` more teeth or a positive profile shift, or use a stub "
                      f"tooth system")
             continue
-        sap = _active_start(t_mine.base_radius, r_w * sympy.sin(alpha), part_other)
-        form = num(t_mine.form_radius())
+        sap = math.hypot(num(t_mine.base_radius), room - length)   # start of active profile
+        form = t_mine.form_radius_value()
         if sap < form - FORM_TOLERANCE * num(t_mine.module_n):
             yield warning(
                 "tip-interference",
@@ -236,13 +235,6 @@ def _interference(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic
                        f"at r = {form * 1000:.5g} mm: {(form - sap) * 1000:.3g} mm below it (the "
                        f"tolerance is {FORM_TOLERANCE:g} m_n)",),
                 help=f"add profile shift to `{mine.name}`, or shorten the tips of `{other.name}`")
-
-
-@functools.lru_cache(maxsize=1024, typed=True)
-def _active_start(base: Expr, rolling: Expr, part: Expr) -> float:
-    """The radius where contact starts, sqrt(r_b^2 + (r_w sin a_w - g)^2), by its exact
-    inputs: a twin set and every re-analysis of a session meet the same ones."""
-    return inv_.root(base ** 2 + (rolling - part) ** 2)
 
 
 def _internal(pair: PairGeometry, pinion: Gear, ring: Gear) -> Iterable[Diagnostic]:

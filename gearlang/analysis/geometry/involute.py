@@ -190,6 +190,13 @@ class ToothGeometry:
             return self.base_radius
         return sympy.sqrt(self.base_radius ** 2 + along ** 2)
 
+    def form_radius_value(self) -> float:
+        """form_radius as a float for the checks, from its two legs r_b and l: sympy's sqrt
+        of their squares first asks its assumptions (a tenth of a pair's geometry)."""
+        along = self._form_along()
+        base = num(self.base_radius)
+        return base if along is None else math.hypot(base, num(along))
+
     def _form_along(self) -> Expr | None:
         """The form circle's point on the line of action from the base circle's tangent
         point; None when the involute starts at the base circle (internal, undercut)."""
