@@ -24,6 +24,8 @@ from typing import Any, Callable
 import mpmath
 import sympy
 
+from gearlang.exact import to_float, to_mpf
+
 Expr = sympy.Expr
 _DPS = 40
 
@@ -56,7 +58,7 @@ def num(value: Expr) -> float:
 
 @functools.lru_cache(maxsize=4096)
 def _num(value: Expr) -> float:
-    return float(sympy.N(value, _DPS))
+    return to_float(value)
 
 
 def root(value: Expr) -> float:
@@ -68,8 +70,7 @@ def root(value: Expr) -> float:
 
 @functools.lru_cache(maxsize=4096, typed=True)
 def mp(value: Expr) -> mpmath.mpf:
-    with mpmath.workdps(_DPS):
-        return mpmath.mpf(str(sympy.N(value, _DPS)))
+    return to_mpf(value, _DPS)
 
 
 @functools.lru_cache(maxsize=1024, typed=True)
