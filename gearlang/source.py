@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import bisect
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
+
+
+_LONE_CR = re.compile(r"\r(?!\n)")
 
 
 @dataclass(frozen=True, slots=True)
@@ -17,6 +21,9 @@ class SourceFile:
 
     @staticmethod
     def from_text(text: str, path: str = "<string>") -> "SourceFile":
+        """A lone `\r` (classic Mac OS line ends) is a line break, as for editors and the
+        LSP; it becomes `\n`, one character for one, so offsets and columns do not move."""
+        text = _LONE_CR.sub("\n", text)
         starts = [0]
         for index, char in enumerate(text):
             if char == "\n":

@@ -141,6 +141,17 @@ def test_positions_point_at_the_source() -> None:
     assert mesh.b.span.text == "planet"
 
 
+@pytest.mark.parametrize("newline", ["\n", "\r\n", "\r"])
+def test_every_line_ending_ends_a_comment_and_a_line(newline: str) -> None:
+    """Classic Mac OS line ends (a lone CR) once made a `//` comment run to the end of the
+    file, so `check` passed a file it had not read."""
+    text = newline.join(["// pair", "train t {", "    ground f", "    gear a (teeth = 20)",
+                         "    mesh a -- nowhere", "}", ""])
+    compilation = compile_text(text, "cr.gear")
+    (found,) = [d for d in compilation.diagnostics if d.code == "unknown-name"]
+    assert (found.span.line, found.span.column) == (5, 15)
+    assert found.span.text == "nowhere"
+
 def test_every_name_span_covers_its_text() -> None:
     for path in sorted((ROOT / "examples").rglob("*.gear")) + sorted((ROOT / "stdlib").rglob("*.gear")):
         source = SourceFile.read(path)
