@@ -235,6 +235,37 @@ async def test_completion_offers_keywords_attributes_units_and_names(client: Lan
     assert {"sun", "front_ring", "rear_carrier"} <= {i.label for i in member.items}
 
 
+async def test_a_buffer_that_no_longer_parses_answers_for_the_word_under_the_cursor(
+        client: LanguageClient, tmp_path_factory: pytest.TempPathFactory) -> None:
+    """Hover, definition and completion answer from the last text that parsed: a cursor
+    moved by an edit since then is carried back to the same word, and one in the new text
+    is not looked up at a stale offset (a completion there raised IndexError)."""
+    path = tmp_path_factory.mktemp("stale") / "planetary.gear"
+    text = PLANETARY.read_text(encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
+    uri, _ = _open(client, path)
+    await _diagnostics(client, uri, lambda ds: True)
+    broken = "param broken = 1 +\n" + text
+    client.text_document_did_change(types.DidChangeTextDocumentParams(
+        types.VersionedTextDocumentIdentifier(version=2, uri=uri),
+        [types.TextDocumentContentChangeWholeDocument(text=broken)]))
+    await _diagnostics(client, uri, lambda ds: any(d.severity == types.DiagnosticSeverity.Error for d in ds))
+    on_sun = _position(broken, "gear    sun", skip=len("gear    "))
+    hover = await client.text_document_hover_async(types.HoverParams(types.TextDocumentIdentifier(uri), on_sun))
+    assert _hover_text(hover).startswith("**gear** `sun`")
+    where = await client.text_document_definition_async(types.DefinitionParams(
+        types.TextDocumentIdentifier(uri), on_sun))
+    assert where.range.start.line == text[:text.index("gear    sun")].count("\n")   # the old text's line
+    grown = text + "\n// a comment long enough to reach past the old text\ntrain u {\n    brake B : gs.\n"
+    client.text_document_did_change(types.DidChangeTextDocumentParams(
+        types.VersionedTextDocumentIdentifier(version=3, uri=uri),
+        [types.TextDocumentContentChangeWholeDocument(text=grown)]))
+    items = await client.text_document_completion_async(types.CompletionParams(
+        types.TextDocumentIdentifier(uri), _position(grown, "gs.", skip=3)))
+    assert isinstance(items, types.CompletionList)
+    client.text_document_did_close(types.DidCloseTextDocumentParams(types.TextDocumentIdentifier(uri)))
+
+
 async def test_document_symbols_outline_the_file(client: LanguageClient) -> None:
     uri, _ = _open(client, PLANETARY)
     symbols = await client.text_document_document_symbol_async(types.DocumentSymbolParams(

@@ -54,8 +54,9 @@ def _names(definitions: list[Definition]) -> list[types.CompletionItem]:
     return list(seen.values())
 
 
-def complete(resolver: Resolver, text: str, at: int) -> list[types.CompletionItem]:
-    """The completion items for offset `at` of the document's `text`."""
+def complete(resolver: Resolver, text: str, at: int, parsed_at: int | None = None) -> list[types.CompletionItem]:
+    """The completion items for offset `at` of the document's `text`; `parsed_at` is the
+    same place in the resolver's text when that is an older one (the last that parsed)."""
     line_start = text.rfind("\n", 0, at) + 1
     before = text[line_start:at]
     clean = _strip_comments(text[:at])
@@ -69,7 +70,7 @@ def complete(resolver: Resolver, text: str, at: int) -> list[types.CompletionIte
                 for u in UNITS if u.startswith(typed)]
     dotted = re.search(r"([A-Za-z_][A-Za-z0-9_.]*)\.([A-Za-z0-9_]*)$", before)
     if dotted:
-        return _members(resolver, dotted.group(1).split("."), at)
+        return _members(resolver, dotted.group(1).split("."), at if parsed_at is None else parsed_at)
     if re.match(r"\s*import\s+[A-Za-z0-9_.]*$", before):
         return []   # a path: the editor's file names serve better than guesses
     if block is None:

@@ -18,9 +18,50 @@ SEVERITY = {Severity.ERROR: types.DiagnosticSeverity.Error,
             Severity.WARNING: types.DiagnosticSeverity.Warning}
 
 
+_COUNTERS = {"utf-16": lambda text: len(text.encode("utf-16-le", "surrogatepass")) // 2,
+             "utf-8": lambda text: len(text.encode("utf-8", "surrogatepass")),
+             "utf-32": len}
+_encoding = ["utf-16"]
+"""The position encoding the server and its client agreed on at `initialize` (one server
+process serves one client): UTF-16 unless the client offered another first."""
+
+
+def use_encoding(name: str | None) -> None:
+    """Count columns in `name` (utf-8, utf-16 or utf-32) from now on."""
+    _encoding[0] = str(name) if str(name) in _COUNTERS else "utf-16"
+
+
 def _units(text: str) -> int:
-    """UTF-16 code units of `text`."""
-    return len(text.encode("utf-16-le", "surrogatepass")) // 2
+    """Code units of `text` in the agreed encoding."""
+    return _COUNTERS[_encoding[0]](text)
+
+
+def unchanged_offset(old: str, new: str, at: int) -> int | None:
+    """The offset in `old` of the character at `at` in `new`, when the edit between them
+    (one run of changed text, found as their common prefix and suffix) leaves it in place;
+    None inside the changed run. Hover and definition answer from the last text that
+    parsed, so a cursor in the new text must be carried back to it, or not answered."""
+    if old == new:
+        return at
+    prefix = edit_start(old, new)
+    limit = min(len(old), len(new))
+    suffix = 0
+    while suffix < limit - prefix and old[-1 - suffix] == new[-1 - suffix]:
+        suffix += 1
+    if at < prefix:
+        return at
+    if at >= len(new) - suffix:
+        return at - len(new) + len(old)
+    return None
+
+
+def edit_start(old: str, new: str) -> int:
+    """Where the edit between `old` and `new` starts, as an offset in both."""
+    prefix = 0
+    limit = min(len(old), len(new))
+    while prefix < limit and old[prefix] == new[prefix]:
+        prefix += 1
+    return prefix
 
 
 def position(source: SourceFile, offset: int) -> types.Position:

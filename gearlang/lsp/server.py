@@ -24,7 +24,8 @@ from gearlang.diagnostics import Diagnostic, GearlangError, error
 from gearlang.lsp import complete as completion
 from gearlang.lsp.hover import describe
 from gearlang.lsp.index import Definition, Resolver, enclosing, word_at
-from gearlang.lsp.positions import lsp_diagnostic, offset, position, span_range
+from gearlang.lsp.positions import (edit_start, lsp_diagnostic, offset, position, span_range,
+                                    unchanged_offset, use_encoding)
 from gearlang.lsp.symbols import document_symbols
 from gearlang.semantics.imports import LoadedFile
 from gearlang.session import Session, path_of
@@ -153,6 +154,10 @@ def build(include_paths: tuple[Path, ...] = ()) -> GearlangServer:
     """The server with every feature registered (`gearlang lsp` starts it on stdio)."""
     server = GearlangServer(include_paths)
 
+    @server.feature(types.INITIALIZE)
+    def initialize(ls: GearlangServer, params: types.InitializeParams) -> None:
+        use_encoding(ls.workspace.position_encoding)   # pygls chose it from the client's list
+
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     def did_open(ls: GearlangServer, params: types.DidOpenTextDocumentParams) -> None:
         ls.changed(params.text_document.uri)
@@ -225,6 +230,12 @@ def build(include_paths: tuple[Path, ...] = ()) -> GearlangServer:
         at = offset(source, params.position)
         if resolver is None:   # never parsed: keywords only
             resolver = Resolver(LoadedFile(source, _EMPTY, None), [])
+        parsed = resolver.root.source.text
+        if parsed != source.text:   # names are looked up in the last text that parsed: at
+            # the cursor's place there, or where the edit that broke the parse begins
+            where = unchanged_offset(parsed, source.text, at)
+            return types.CompletionList(False, completion.complete(
+                resolver, text, at, edit_start(parsed, source.text) if where is None else where))
         return types.CompletionList(False, completion.complete(resolver, text, at))
 
     @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
@@ -257,14 +268,20 @@ _EMPTY = _empty_tree()
 
 
 def _at(ls: GearlangServer, uri: str, at: types.Position) -> tuple[Resolver, int, list[str], int, int] | None:
-    """The resolver and the dotted name under an LSP position (the last good parse)."""
+    """The resolver and the dotted name under an LSP position, in the last good parse: a
+    cursor in text edited since then is carried back to that text, or gets no answer."""
     resolver = ls.resolver(uri)
     if resolver is None:
         return None
     source = resolver.root.source
-    where = offset(source, at)
+    _, text, _ = ls.text(uri)
+    now = SourceFile.from_text(text)
+    cursor = offset(now, at)
+    where = unchanged_offset(source.text, now.text, cursor)
+    if where is None:
+        return None
     found = word_at(source.text, where)
-    if found is None:
+    if found is None or found[0] != (word_at(now.text, cursor) or [None])[0]:
         return None
     parts, index, start = found
     return resolver, where, parts, index, start
