@@ -185,3 +185,33 @@ def test_a_note_says_which_block_the_centres_describe():
     assert _centres(ta)[frozenset(("frame", "planet"))].position == M * 72 / 2
     (note,) = [n for n in ta.notes if "instant centres" in n]
     assert "block 1 (held: `annulus`)" in note and "block(s) 2" in note
+
+
+def _pair(where: str, mesh: str = "") -> str:
+    return f"""train t {{
+    module 2mm
+    ground frame
+    gear a (teeth = 20)
+    gear b (teeth = 40)
+    revolute a -> frame
+    revolute b -> frame{where}
+    mesh a -- b{mesh}
+}}
+"""
+
+
+def test_the_pitch_point_is_at_the_operating_centre_distance():
+    """A review found the axes placed by the reference distance (60 mm) whatever the spec
+    said: gear a at x = 2 mm for b `at 62mm`. a sits at the origin (as the pair geometry
+    has it) and the pitch point at u_pi = E g/(g - 1) with g = -1/2 (Eq. 1.5a): E/3."""
+    from gearlang.frontend import compile_text
+
+    mm = R(1, 1000)
+    for where, mesh, b, pitch in ((" at 62mm", "", (62, 0), (R(62, 3), 0)),
+                                  (" at (0mm, 60.5mm)", "", (0, R(121, 2)), (0, R(121, 6))),
+                                  ("", " (center_distance = 61mm)", (61, 0), (R(61, 3), 0))):
+        result = analyze_train(compile_text(_pair(where, mesh), "t.gear").model.trains[0])
+        ic = _centres(result)
+        assert ic[frozenset(("frame", "a"))].point == (0, 0), where
+        assert ic[frozenset(("frame", "b"))].point == (b[0] * mm, b[1] * mm), where
+        assert ic[frozenset(("a", "b"))].point == (pitch[0] * mm, pitch[1] * mm), where

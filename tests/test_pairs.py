@@ -1009,3 +1009,19 @@ def test_the_help_offers_a_shift_sum_only_where_one_can_work() -> None:
     assert "internal-error" not in [d.code for d in shortened]
     (a_fault,) = [d for d in shortened if d.code == "tooth-tip-fault" and "`a`" in d.message]
     assert "tips shortened by k" in a_fault.message and a_fault.help.startswith("bring the axes near 60 mm")
+
+
+def test_a_stated_centre_distance_must_agree_with_the_axes_positions() -> None:
+    """`at 60.5mm` and `center_distance = 61mm` on one mesh: the pair was figured at 61 mm
+    while the instant centres and CAD put the axes 60.5 mm apart, with no word."""
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    def codes(at: str, stated: str) -> list[str]:
+        text = (f"train t {{\n    module 2mm\n    ground frame\n    gear a (teeth = 20)\n"
+                f"    gear b (teeth = 40)\n    revolute a -> frame\n    revolute b -> frame at {at}\n"
+                f"    mesh a -- b (center_distance = {stated})\n}}\n")
+        return [d.code for d in analyze_compilation(compile_text(text, "t.gear")).diagnostics]
+    assert "center-distance-inconsistent" in codes("60.5mm", "61mm")
+    assert "center-distance-inconsistent" not in codes("61mm", "61mm")
+    assert "center-distance-inconsistent" not in codes("(36.6mm, 48.8mm)", "61mm")   # 3-4-5: 61 mm

@@ -16,7 +16,7 @@ from typing import Any, Iterable
 import sympy
 
 from gearlang.analysis.geometry import involute as inv_
-from gearlang.analysis.geometry.axes import carrier_of
+from gearlang.analysis.geometry.axes import carrier_of, center_distance_from_joints
 from gearlang.analysis.geometry.internal import fouling, more_ring_teeth
 from gearlang.analysis.geometry.involute import is_num, num
 from gearlang.analysis.geometry.quantities import PairGeometry
@@ -89,6 +89,7 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
     g2 = train.gears.get(pair.data.get("gear2", ""))
     if g1 is None or g2 is None:
         return out
+    out.extend(_stated_twice(train, pair))
     bone = list(_herringbone_mate(pair, g1, g2))
     out.extend(bone or _hands(pair, g1, g2))
     if not pair.tooth:
@@ -118,6 +119,24 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
     out.extend(_face_width(pair, g1, g2))
     out.extend(_speed(train, pair, g1, analysis))
     return out
+
+
+def _stated_twice(train: Train, pair: PairGeometry) -> Iterable[Diagnostic]:
+    """A mesh's `center_distance` and its axes' `at` positions must agree: the pair was
+    analysed at the first while the axes (instant centres, CAD) stood at the second."""
+    stated, placed = pair.mesh.center_distance, center_distance_from_joints(train, pair.mesh)
+    if stated is None or placed is None or not is_num(stated, placed):
+        return
+    same = (as_expr(placed) - stated).is_zero
+    if same or (same is None and math.isclose(num(placed), num(stated), rel_tol=1e-12)):
+        return
+    yield error("center-distance-inconsistent",
+                f"`{pair.name}` states `center_distance = {num(stated) * 1000:.6g}mm`, but the `at` "
+                f"positions of its axes put them {num(placed) * 1000:.6g} mm apart",
+                pair.mesh.span, label="centre distance stated here and by the axes' positions",
+                help=f"keep one: drop `center_distance = {num(stated) * 1000:.6g}mm` (the axes then "
+                     f"give {num(placed) * 1000:.6g} mm), or move the `at` positions "
+                     f"{num(stated) * 1000:.6g} mm apart")
 
 
 def _undercut(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:

@@ -45,16 +45,24 @@ ZERO = sympy.Integer(0)
 
 
 def axis_positions(graph: MechanismGraph) -> dict[str, Point]:
-    """Each body's axis in the plane: joint positions, else placed along x from a mesh
-    partner by the pitch radii."""
+    """Each body's axis in the plane, as the pair geometry places it: joint positions; on
+    the ground a body without one at the origin when a mesh partner has one; else placed
+    along x from a mesh partner by the mesh's `center_distance` or the pitch radii."""
     bodies = set(_representatives(graph))
     x: dict[str, Point] = {graph.ground: (ZERO, ZERO)}
+    placed = set()
     for body, (base, joint) in graph.parent.items():
         if joint.position is not None and base == graph.ground:
             x[body] = (joint.position[0], joint.position[1])
+            placed.add(body)
+    grounded = set(graph.ground_jointed())
     for body in graph.ground_jointed():
         if not graph.nodes[body]["gears"] and body not in x:
             x[body] = (ZERO, ZERO)   # a carrier turns about the main axis
+    for edge in graph.meshes:   # geometry.axes.center_distance_from_joints: the other is the origin
+        for body, other in ((edge.a, edge.b), (edge.b, edge.a)):
+            if body in grounded and body not in x and other in placed:
+                x[body] = (ZERO, ZERO)
     changed = True
     while changed:
         changed = False
@@ -62,12 +70,13 @@ def axis_positions(graph: MechanismGraph) -> dict[str, Point]:
             if edge.a not in bodies or edge.b not in bodies:
                 continue
             ra, rb = pitch_radius(edge.gear_a), pitch_radius(edge.gear_b)
+            given = edge.mesh.center_distance
             if edge.kind is MeshKind.EXTERNAL:
-                offset = ra + rb
+                offset = ra + rb if given is None else given
             elif edge.gear_b.kind.value == "internal":
-                offset = -(rb - ra)
+                offset = -(rb - ra) if given is None else -given
             else:
-                offset = ra - rb
+                offset = ra - rb if given is None else given
             if edge.a in x and edge.b not in x:
                 x[edge.b] = (x[edge.a][0] + offset, x[edge.a][1])
                 changed = True
