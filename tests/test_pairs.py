@@ -1025,3 +1025,23 @@ def test_a_stated_centre_distance_must_agree_with_the_axes_positions() -> None:
     assert "center-distance-inconsistent" in codes("60.5mm", "61mm")
     assert "center-distance-inconsistent" not in codes("61mm", "61mm")
     assert "center-distance-inconsistent" not in codes("(36.6mm, 48.8mm)", "61mm")   # 3-4-5: 61 mm
+
+
+def test_bevel_tip_and_root_radii_stand_on_the_back_cone() -> None:
+    """ISO 23509 / Shigley: at the heel r_a = r + h_a cos(delta), r_f = r - h_f cos(delta);
+    16/48 teeth, m = 3 mm, 90 deg: tan d1 = 16/48, r = 24 and 72 mm, h_a = 3, h_f = 3.75 mm.
+    The spur formula r + h_a gave 27 and 75 mm (found by a review, H35)."""
+    import math
+
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    text = ("train bev {\n    module 3mm\n    face_width 20mm\n    ground frame\n    gear p (teeth = 16)\n"
+            "    gear w (teeth = 48)\n    revolute p, w -> frame\n"
+            "    mesh p -- w (kind = bevel, shaft_angle = 90deg)\n}\n")
+    (pair,) = analyze_compilation(compile_text(text, "bev.gear")).trains[0].pairs
+    d1 = math.atan2(16, 48)
+    d2 = math.pi / 2 - d1
+    for side, r, delta in (("a", 24.0, d1), ("b", 72.0, d2)):
+        assert math.isclose(pair.value(f"tip_radius_{side}") * 1000, r + 3 * math.cos(delta), rel_tol=1e-12)
+        assert math.isclose(pair.value(f"root_radius_{side}") * 1000, r - 3.75 * math.cos(delta), rel_tol=1e-12)

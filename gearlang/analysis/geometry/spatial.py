@@ -56,8 +56,8 @@ def bevel(pair, train: Train, mesh: Mesh, g1: Gear, g2: Gear, t1: ToothGeometry,
              f"pitch cone angle of `{g1.name}`", delta1, "deg")
     pair.add(f"pitch_cone_angle_{side_of(pair, g2.name)}", f"delta_{g2.name}",
              f"pitch cone angle of `{g2.name}`", delta2, "deg")
-    add_circles(pair, g1.name, t1)
-    add_circles(pair, g2.name, t2)
+    add_circles(pair, g1.name, t1, delta1)
+    add_circles(pair, g2.name, t2, delta2)
     pair.add("cone_distance", "R", "outer cone distance r / sin(delta)", t1.pitch_radius / sympy.sin(delta1), "mm")
     pair.add("center_distance", "E", "centre distance (intersecting axes)", sympy.Integer(0), "mm")
     pair.add("operating_pressure_angle", "alpha_wt", "pressure angle", t1.alpha_n, "deg")

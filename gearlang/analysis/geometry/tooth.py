@@ -34,13 +34,21 @@ def side_of(pair: PairGeometry, gear: str) -> str:
     return "a" if gear == pair.a else "b"
 
 
-def add_circles(pair: PairGeometry, gear: str, t: ToothGeometry) -> None:
-    """The reference, base, tip and root circles of `gear` and its addendum and dedendum."""
+def add_circles(pair: PairGeometry, gear: str, t: ToothGeometry, cone: Expr | None = None) -> None:
+    """The reference, base, tip and root circles of `gear` and its addendum and dedendum.
+    A bevel gear's (pitch cone angle `cone`) are at the heel, where the addendum and
+    dedendum stand along the back cone: r_a = r + h_a cos(delta), r_f = r - h_f cos(delta)."""
     side = side_of(pair, gear)
     pair.add(f"pitch_radius_{side}", f"r_{gear}", f"reference pitch radius of `{gear}`", t.pitch_radius, "mm")
     pair.add(f"base_radius_{side}", f"r_b,{gear}", f"base radius of `{gear}`", t.base_radius, "mm")
-    pair.add(f"tip_radius_{side}", f"r_a,{gear}", f"tip radius of `{gear}`", t.tip_radius, "mm")
-    pair.add(f"root_radius_{side}", f"r_f,{gear}", f"root radius of `{gear}`", t.root_radius, "mm")
+    if cone is None:
+        pair.add(f"tip_radius_{side}", f"r_a,{gear}", f"tip radius of `{gear}`", t.tip_radius, "mm")
+        pair.add(f"root_radius_{side}", f"r_f,{gear}", f"root radius of `{gear}`", t.root_radius, "mm")
+    else:
+        pair.add(f"tip_radius_{side}", f"r_a,{gear}", f"outside radius of `{gear}` r + h_a cos(delta)",
+                 t.pitch_radius + t.addendum * sympy.cos(cone), "mm")
+        pair.add(f"root_radius_{side}", f"r_f,{gear}", f"root radius of `{gear}` r - h_f cos(delta)",
+                 t.pitch_radius - t.dedendum * sympy.cos(cone), "mm")
     pair.add(f"addendum_{side}", f"h_a,{gear}", f"addendum of `{gear}`", t.addendum, "mm")
     pair.add(f"dedendum_{side}", f"h_f,{gear}", f"dedendum of `{gear}`", t.dedendum, "mm")
 
