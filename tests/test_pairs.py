@@ -1045,3 +1045,23 @@ def test_bevel_tip_and_root_radii_stand_on_the_back_cone() -> None:
     for side, r, delta in (("a", 24.0, d1), ("b", 72.0, d2)):
         assert math.isclose(pair.value(f"tip_radius_{side}") * 1000, r + 3 * math.cos(delta), rel_tol=1e-12)
         assert math.isclose(pair.value(f"root_radius_{side}") * 1000, r - 3.75 * math.cos(delta), rel_tol=1e-12)
+
+
+def test_a_helix_on_a_bevel_is_named_and_its_figures_are_the_straight_bevels() -> None:
+    """A review found m_t and the cone distance taking the helix while the contact ratio
+    was the straight bevel's, with no word: the pair is now the straight bevel's throughout."""
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    def analysed(p: str):
+        text = (f"train bev {{\n    module 3mm\n    face_width 20mm\n    ground frame\n    gear p ({p})\n"
+                "    gear w (teeth = 48)\n    revolute p, w -> frame\n"
+                "    mesh p -- w (kind = bevel, shaft_angle = 90deg)\n}\n")
+        return analyze_compilation(compile_text(text, "bev.gear"))
+    straight, spiral = analysed("teeth = 16"), analysed("teeth = 16, helix = 30deg, hand = right")
+    assert "spiral-bevel-not-modelled" in [d.code for d in spiral.diagnostics]
+    assert "spiral-bevel-not-modelled" not in [d.code for d in straight.diagnostics]
+    (a,), (b,) = straight.trains[0].pairs, spiral.trains[0].pairs
+    for key in ("cone_distance", "module_transverse", "contact_ratio_total", "tip_radius_a"):
+        assert b.value(key) == a.value(key), key
+    assert math.isclose(a.value("cone_distance") * 1000, 24 / math.sin(math.atan2(16, 48)), rel_tol=1e-12)

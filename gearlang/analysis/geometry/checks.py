@@ -90,6 +90,17 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
     if g1 is None or g2 is None:
         return out
     out.extend(_stated_twice(train, pair))
+    if pair.data.get("spiral_bevel"):
+        gear = train.gears[pair.data["spiral_bevel"][0]]
+        out.append(warning("spiral-bevel-not-modelled",
+                           f"`{pair.name}` is a bevel mesh with a helix on `{gear.name}`: spiral bevel "
+                           "geometry is not modelled, so its figures are the straight bevel's",
+                           _span(gear, "helix") or pair.mesh.span, label="the helix of a bevel gear",
+                           notes=("the ratio and the speeds hold for a spiral bevel too; the tooth "
+                                  "figures (module, cone distance, contact ratio) are the straight "
+                                  "bevel's at the normal module",),
+                           help=f"drop the helix of `{gear.name}` to say so, or take spiral bevel "
+                                "figures from the ISO 23509 method"))
     bone = list(_herringbone_mate(pair, g1, g2))
     out.extend(bone or _hands(pair, g1, g2))
     if not pair.tooth:

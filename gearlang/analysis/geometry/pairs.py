@@ -88,6 +88,10 @@ def analyze_pair(train: Train, mesh: Mesh) -> PairGeometry | None:
     if module_n is None:
         pair.notes.append("no module or diametral pitch: pitch radii in units of the module")
         return pair
+    if mesh.kind is MeshKind.BEVEL and (g1.helix_angle or g2.helix_angle):
+        from dataclasses import replace   # a spiral bevel: figured as the straight one
+        pair.data["spiral_bevel"] = [g.name for g in (g1, g2) if g.helix_angle]
+        g1, g2 = replace(g1, helix_angle=None, hand=None), replace(g2, helix_angle=None, hand=None)
     t1 = tooth_of(g1, module_n, internal=False)
     if mesh.kind is MeshKind.RACK and g2.teeth is None:
         from dataclasses import replace
