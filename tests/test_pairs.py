@@ -909,7 +909,9 @@ def test_axes_set_far_inside_the_reference_distance_jam_and_say_by_how_much():
     alpha, e = math.radians(20), 48.0
     alpha_op = math.acos(51.0 * math.cos(alpha) / e)
     expected = -2 * e * (inv(alpha_op) - inv(alpha))
-    assert f"{expected:.4g} mm tighter" in jam[0].message
+    assert "is set 3 mm closer than zero backlash allows" in jam[0].message   # 51 - 48 mm
+    assert f"the backlash would be j_t = -{expected:.4g} mm" in jam[0].notes[0]
+    assert "`at` positions" in jam[0].help   # the axes set it, not a `center_distance`
     assert not any("not computed" in n for p in pairs for n in p.notes)
 
 
@@ -1065,3 +1067,44 @@ def test_a_helix_on_a_bevel_is_named_and_its_figures_are_the_straight_bevels() -
     for key in ("cone_distance", "module_transverse", "contact_ratio_total", "tip_radius_a"):
         assert b.value(key) == a.value(key), key
     assert math.isclose(a.value("cone_distance") * 1000, 24 / math.sin(math.atan2(16, 48)), rel_tol=1e-12)
+
+
+def _one_pair(text: str):
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    result = analyze_compilation(compile_text(text, "t.gear"))
+    return result.trains[0].pairs[0], [d.code for d in result.diagnostics]
+
+
+def test_a_rack_at_a_stated_distance_opens_backlash_and_shortens_the_path() -> None:
+    """Pinion 18 teeth, m = 2 mm, rack line 18.2 mm from its axis (0.2 mm beyond r): by
+    hand j_t = 2 * 0.2 tan 20deg, and the rack's working addendum 2 - 0.2 mm, so the path
+    of contact loses 0.2 / sin 20deg. The distance used to be ignored (18 mm, no backlash)."""
+    rack = ("train t {{\n    module 2mm\n    ground frame\n    gear p (teeth = 18)\n    rack t (teeth = 40)\n"
+            "    revolute p -> frame\n    prismatic t -> frame\n    mesh p -- t{}\n}}\n")
+    base, _ = _one_pair(rack.format(""))
+    moved, codes = _one_pair(rack.format(" (center_distance = 18.2mm)"))
+    alpha = math.radians(20)
+    assert math.isclose(moved.value("center_distance"), 0.0182, rel_tol=1e-12)
+    assert math.isclose(moved.value("backlash_circumferential"), 2 * 0.0002 * math.tan(alpha), rel_tol=1e-12)
+    assert base.value("backlash_circumferential") is None
+    assert math.isclose(base.value("path_of_contact") - moved.value("path_of_contact"),
+                        0.0002 / math.sin(alpha), rel_tol=1e-9)
+    _, jam = _one_pair(rack.format(" (center_distance = 17.9mm)"))
+    assert "center-distance-too-small" in jam and "center-distance-too-small" not in codes
+
+
+def test_a_backlash_the_centre_distance_does_not_open_is_named() -> None:
+    """20/40 teeth, m = 2 mm: at 60.2 mm, 2 E (inv a' - inv 20deg) = 0.1479 mm (by hand),
+    not the 0.1 mm asked for, which used to vanish silently; 60.1359 mm opens 0.09999 mm."""
+    pair = ("train t {{\n    module 2mm\n    ground frame\n    gear a (teeth = 20)\n    gear b (teeth = 40)\n"
+            "    revolute a, b -> frame\n    mesh a -- b (backlash = {}, center_distance = {})\n}}\n")
+    found, codes = _one_pair(pair.format("0.1mm", "60.2mm"))
+    assert "backlash-not-met" in codes
+    inv = lambda x: math.tan(x) - x
+    a_prime = math.acos(60 * math.cos(math.radians(20)) / 60.2)
+    assert math.isclose(found.value("backlash_circumferential") * 1000,
+                        2 * 60.2 * (inv(a_prime) - inv(math.radians(20))), rel_tol=1e-9)
+    _, codes = _one_pair(pair.format("0.1mm", "60.1359mm"))
+    assert "backlash-not-met" not in codes

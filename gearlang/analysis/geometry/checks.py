@@ -16,11 +16,11 @@ from typing import Any, Iterable
 import sympy
 
 from gearlang.analysis.geometry import involute as inv_
-from gearlang.analysis.geometry.axes import carrier_of, center_distance_from_joints
+from gearlang.analysis.geometry.axes import carrier_of
 from gearlang.analysis.geometry.internal import fouling, more_ring_teeth
 from gearlang.analysis.geometry.involute import is_num, num
 from gearlang.analysis.geometry.quantities import PairGeometry
-from gearlang.analysis.geometry.reverted import shift_help, too_close_help
+from gearlang.analysis.geometry.reverted import shift_help, stated_twice, too_close_help
 from gearlang.analysis.geometry.tooth import signed_spiral
 from gearlang.exact import as_expr
 from gearlang.diagnostics import Diagnostic, Label, error, note, warning
@@ -89,7 +89,7 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
     g2 = train.gears.get(pair.data.get("gear2", ""))
     if g1 is None or g2 is None:
         return out
-    out.extend(_stated_twice(train, pair))
+    out.extend(stated_twice(train, pair))
     if pair.data.get("spiral_bevel"):
         gear = train.gears[pair.data["spiral_bevel"][0]]
         out.append(warning("spiral-bevel-not-modelled",
@@ -130,24 +130,6 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
     out.extend(_face_width(pair, g1, g2))
     out.extend(_speed(train, pair, g1, analysis))
     return out
-
-
-def _stated_twice(train: Train, pair: PairGeometry) -> Iterable[Diagnostic]:
-    """A mesh's `center_distance` and its axes' `at` positions must agree: the pair was
-    analysed at the first while the axes (instant centres, CAD) stood at the second."""
-    stated, placed = pair.mesh.center_distance, center_distance_from_joints(train, pair.mesh)
-    if stated is None or placed is None or not is_num(stated, placed):
-        return
-    same = (as_expr(placed) - stated).is_zero
-    if same or (same is None and math.isclose(num(placed), num(stated), rel_tol=1e-12)):
-        return
-    yield error("center-distance-inconsistent",
-                f"`{pair.name}` states `center_distance = {num(stated) * 1000:.6g}mm`, but the `at` "
-                f"positions of its axes put them {num(placed) * 1000:.6g} mm apart",
-                pair.mesh.span, label="centre distance stated here and by the axes' positions",
-                help=f"keep one: drop `center_distance = {num(stated) * 1000:.6g}mm` (the axes then "
-                     f"give {num(placed) * 1000:.6g} mm), or move the `at` positions "
-                     f"{num(stated) * 1000:.6g} mm apart")
 
 
 def _undercut(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
@@ -201,23 +183,35 @@ def _backlash(pair: PairGeometry) -> Iterable[Diagnostic]:
     module = pair.value("module_normal") or 0.0
     if j_t is None or j_t >= -JAM_TOLERANCE * module:
         return
-    zero = f"zero-backlash centre distance a_w = {pair.value('zero_backlash_center_distance') * 1000:.6g} mm"
+    zero = (f"zero-backlash centre distance a_w = {pair.value('zero_backlash_center_distance') * 1000:.6g} mm; "
+            f"at {pair.value('center_distance') * 1000:.6g} mm the backlash would be j_t = {j_t * 1000:.4g} mm")
     if pair.kind is MeshKind.INTERNAL:
         yield error(
             "center-distance-too-large",
-            f"`{pair.name}` is set {(-j_t) * 1000:.4g} mm tighter than zero backlash: the teeth jam",
+            f"`{pair.name}` is set {_apart(pair)} mm farther apart than zero backlash allows: the teeth jam",
             pair.mesh.span, label="centre distance above the zero-backlash distance of an internal pair",
             notes=(zero, "an internal pair loses backlash as its axes move apart: the pinion's "
                          "teeth go deeper into the ring's spaces, which narrow outward"),
-            help=shift_help(pair, "reduce `center_distance` to at most a_w, or raise the ring's "
+            help=shift_help(pair, f"{_distance(pair, 'reduce')} to at most a_w, or raise the ring's "
                                    "profile shift"))
         return
     yield error(
         "center-distance-too-small",
-        f"`{pair.name}` is set {(-j_t) * 1000:.4g} mm tighter than zero backlash: the teeth jam",
+        f"`{pair.name}` is set {_apart(pair)} mm closer than zero backlash allows: the teeth jam",
         pair.mesh.span, label="centre distance below the zero-backlash distance",
         notes=(zero,),
-        help=shift_help(pair, "increase `center_distance` to at least a_w, or reduce the profile shifts"))
+        help=shift_help(pair, f"{_distance(pair, 'increase')} to at least a_w, or reduce the profile shifts"))
+
+
+def _distance(pair: PairGeometry, verb: str) -> str:
+    """What sets the distance: the mesh's `center_distance`, or its axes' positions."""
+    return f"{verb} `center_distance`" if pair.mesh.center_distance is not None else \
+        f"{verb} the distance between the axes' `at` positions"
+
+
+def _apart(pair: PairGeometry) -> str:
+    """|E - a_w| in mm: how far the stated centre distance is from zero backlash."""
+    return f"{abs(pair.value('center_distance') - pair.value('zero_backlash_center_distance')) * 1000:.4g}"
 
 
 def _interference(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:

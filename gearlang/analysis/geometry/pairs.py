@@ -163,7 +163,7 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
             pair.add("backlash_normal", "j_bt", "backlash along the line of action j_t cos a'", j_bt, "mm")
             pair.add("backlash_first_order", "j_t~", "first order 2 dE tan a_w", j_1, "mm")
     pair.data["zero_backlash"] = zero_backlash
-    if pair.mesh.backlash is not None and given_e is None and is_num(pair.mesh.backlash):
+    if pair.mesh.backlash is not None and is_num(pair.mesh.backlash):   # with a given E: for the warning
         pair.add("center_distance_for_backlash", "E_j",
                  "centre distance that opens the specified backlash: 2 E (inv a_w - inv a') = j" if internal else
                  "centre distance that opens the specified backlash: 2 E (inv a' - inv a_w) = j",
@@ -237,12 +237,24 @@ def _rack(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, given_e: Ex
     add_circles(pair, g1.name, t1)
     rack_ts = g2.tooth_system
     height = t1.pitch_radius + t1.x * t1.module_n
-    pair.add("center_distance", "H", "pinion axis to rack reference line r + x m_n", height, "mm")
+    lift = sympy.Integer(0) if given_e is None else given_e - height   # the rack moved away by
+    if given_e is None:
+        pair.add("center_distance", "H", "pinion axis to rack reference line r + x m_n", height, "mm")
+    else:
+        pair.add("center_distance", "H", "pinion axis to rack reference line (stated)", given_e, "mm")
+        pair.add("zero_backlash_center_distance", "H_0", "for zero backlash r + x m_n", height, "mm")
     pair.add("operating_pressure_angle", "alpha_wt", "operating pressure angle (= a_t for a rack)",
              t1.alpha_t, "deg")
-    if not is_num(height, t1.alpha_t):
+    if not is_num(height, t1.alpha_t, lift):
         return
-    rack_addendum = rack_ts.addendum * t1.module_n - t1.x * t1.module_n
+    if given_e is not None:   # the pitch point stays on the pinion's reference circle (Eq. 1.5)
+        pair.add("backlash_circumferential", "j_t", "backlash on the pitch line 2 (H - H_0) tan a_t",
+                 2 * lift * sympy.tan(t1.alpha_t), "mm")
+        pair.add("backlash_normal", "j_bt", "backlash along the line of action 2 (H - H_0) sin a_t",
+                 2 * lift * sympy.sin(t1.alpha_t), "mm")
+        if num(lift) < 0:
+            return   # the rack reaches into the pinion: center-distance-too-small
+    rack_addendum = rack_ts.addendum * t1.module_n - t1.x * t1.module_n - lift
     part1, part2 = inv_.path_of_contact("rack", t1.tip_radius, t1.base_radius, None, None, height,
                                         t1.alpha_t, rack_addendum=rack_addendum, pitch1=t1.pitch_radius)
     pair.data["alpha_op"] = t1.alpha_t

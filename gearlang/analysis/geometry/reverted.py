@@ -17,12 +17,17 @@ the distance, or, where none can, where to put the axes.
 
 from __future__ import annotations
 
+import math
+from typing import Iterable
+
 import sympy
 
-from gearlang.analysis.geometry.axes import given_center_distance, shared_axis_groups
+from gearlang.analysis.geometry.axes import (center_distance_from_joints, given_center_distance,
+                                             shared_axis_groups)
 from gearlang.analysis.geometry.involute import inv, is_num, num
 from gearlang.analysis.geometry.quantities import PairGeometry
 from gearlang.diagnostics import Diagnostic, Label, error, warning
+from gearlang.exact import as_expr
 from gearlang.model import MeshKind, Train
 
 
@@ -152,3 +157,38 @@ def too_close_help(train: Train, pair: PairGeometry) -> str:
     where = ("put both axes on one point" if now is not None and now <= 0 else
              f"put the axes {now:.6g} mm apart" if now is not None else "put the axes too close")
     return f"the joints' `at` positions {where}: place them {a_w} apart (zero backlash), or reduce the profile shift"
+
+
+def stated_twice(train: Train, pair: PairGeometry) -> Iterable[Diagnostic]:
+    """What a spec states twice must agree: a mesh's `center_distance` and its axes' `at`
+    positions (the pair was figured at the first while the axes stood at the second); and
+    its `backlash` and the centre distance, which alone sets the backlash (Eq. 1.13)."""
+    yield from _backlash_stated(pair)
+    stated, placed = pair.mesh.center_distance, center_distance_from_joints(train, pair.mesh)
+    if stated is None or placed is None or not is_num(stated, placed):
+        return
+    same = (as_expr(placed) - stated).is_zero
+    if same or (same is None and math.isclose(num(placed), num(stated), rel_tol=1e-12)):
+        return
+    yield error("center-distance-inconsistent",
+                f"`{pair.name}` states `center_distance = {num(stated) * 1000:.6g}mm`, but the `at` "
+                f"positions of its axes put them {num(placed) * 1000:.6g} mm apart",
+                pair.mesh.span, label="centre distance stated here and by the axes' positions",
+                help=f"keep one: drop `center_distance = {num(stated) * 1000:.6g}mm` (the axes then "
+                     f"give {num(placed) * 1000:.6g} mm), or move the `at` positions "
+                     f"{num(stated) * 1000:.6g} mm apart")
+
+
+def _backlash_stated(pair: PairGeometry) -> Iterable[Diagnostic]:
+    stated, opened = pair.mesh.backlash, pair.value("backlash_circumferential")
+    if stated is None or opened is None or not is_num(stated) or math.isclose(opened, num(stated), rel_tol=1e-3):
+        return
+    move = pair.value("center_distance_for_backlash")
+    yield warning("backlash-not-met",
+                  f"`{pair.name}` asks for {num(stated) * 1000:.4g} mm of backlash, but its centre distance "
+                  f"opens {opened * 1000:.4g} mm", pair.mesh.span,
+                  label="the centre distance sets the backlash",
+                  notes=("the backlash follows from the centre distance: j_t = 2 E (inv a' - inv a_w) "
+                         "(Eq. 1.13); a stated backlash only sets the centre distance when none is given",),
+                  help=(f"set the centre distance to {move * 1000:.6g} mm for the backlash asked for, or "
+                        "drop the `backlash`") if move is not None else "drop the `backlash`")
