@@ -243,3 +243,23 @@ def test_the_mechanism_table_names_the_worm_and_its_starts() -> None:
             rows.setdefault(line.split("|")[1].strip(), [c.strip() for c in line.split("|")[2:5]])
     assert rows["`w`"] == ["worm", "2 starts", "1"]
     assert rows["`wheel`"] == ["gear", "40", "1"]
+
+
+def test_a_worm_with_no_core_is_refused_and_the_suggested_lead_angle_has_one() -> None:
+    """4 starts at a 60 deg lead angle, m = 2 mm: q = 4 / tan 60deg = 2.309, so by hand
+    r_f = q m / 2 - 1.25 m = -0.19 mm, which was accepted (found by a review, H35)."""
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    def run(lead: str):
+        text = ("train t {\n    module 2mm\n    ground frame\n"
+                f"    worm w (starts = 4, lead_angle = {lead}, hand = left)\n"
+                "    gear g (teeth = 30, hand = left)\n    revolute w, g -> frame\n    mesh w -- g\n}\n")
+        return analyze_compilation(compile_text(text, "w.gear"))
+    thin = run("60deg")
+    (found,) = [d for d in thin.diagnostics if d.code == "worm-too-thin"]
+    q = 4 / math.tan(math.radians(60))
+    assert f"{q * 2 / 2 - 2.5:.4g} mm" in found.message
+    suggested = found.help.split("`lead_angle = ")[1].split("`")[0]
+    assert 4 / math.tan(math.radians(float(suggested.removesuffix("deg")))) >= 6
+    assert "worm-too-thin" not in [d.code for d in run(suggested).diagnostics]

@@ -132,6 +132,24 @@ def _meshes(train: m.Train, labelled: _Labelled) -> None:
                 "rack-rack-mesh", f"`{mesh.a}` and `{mesh.b}` are both racks", mesh.span,
                 help="mesh a rack with a pinion"))
             continue
+        if {a.kind, b.kind} == {m.GearKind.INTERNAL, m.GearKind.RACK}:
+            ring, rack = (a, b) if a.kind is m.GearKind.INTERNAL else (b, a)
+            diagnostics.add(error(
+                "ring-rack-mesh", f"`{ring.name}` is a ring and `{rack.name}` a rack: internal teeth "
+                "cannot mesh a rack", mesh.span, labels=(Label(ring.span, "a ring"), Label(rack.span, "a rack")),
+                help=f"mesh the rack with an external gear, a pinion: `gear {ring.name} (teeth = {ring.teeth})`"))
+            continue
+        ring, pinion = (a, b) if a.kind is m.GearKind.INTERNAL else (b, a)
+        if (ring.kind is m.GearKind.INTERNAL and pinion.kind is m.GearKind.EXTERNAL and ring.teeth is not None
+                and pinion.teeth is not None and (ring.teeth - pinion.teeth).is_nonpositive):
+            diagnostics.add(error(
+                "ring-too-small", f"ring `{ring.name}` has {ring.teeth} teeth, no more than the {pinion.teeth} "
+                f"of `{pinion.name}` that meshes inside it", mesh.span,
+                labels=(Label(ring.span, f"{ring.teeth} teeth"), Label(pinion.span, f"{pinion.teeth} teeth")),
+                help=f"give `{ring.name}` more teeth than `{pinion.name}`, about 10 more at least (the geometry's "
+                     f"internal-interference error then names the fewest): `ring {ring.name} (teeth = "
+                     f"{pinion.teeth + 12})`"))
+            continue
         if mesh.kind is m.MeshKind.INTERNAL and m.GearKind.INTERNAL not in (a.kind, b.kind):
             diagnostics.add(error(
                 "internal-mesh-needs-ring", "an internal mesh needs a ring", mesh.span,

@@ -18,6 +18,8 @@ g = w_wheel / w_worm = +z1 / z2; a left-hand one with g = -z1 / z2.
 
 from __future__ import annotations
 
+import math
+
 import sympy
 
 from gearlang.analysis.geometry.axes import given_center_distance
@@ -197,6 +199,19 @@ def check_worm(train: Train, pair: PairGeometry) -> list[Diagnostic]:
             f"helix, but the worm's lead angle is {num(gamma) * _DEG:.4g} deg",
             wheel.attribute_spans.get("helix", wheel.span), label="not the lead angle",
             help="leave the wheel's `helix` out: its helix is the worm's lead angle"))
+    root = pair.value("root_radius_a" if pair.a == worm.name else "root_radius_b")
+    q = pair.value("diameter_factor")
+    if root is not None and root <= 0 and q is not None:
+        z1 = num(worm.teeth) if worm.teeth is not None and is_num(worm.teeth) else 1   # its starts
+        lead = math.degrees(math.atan(z1 / 6))   # q = z1 / tan(gamma) = 6, the thinnest DIN worm
+        out.append(error(
+            "worm-too-thin", f"worm `{worm.name}` has a root radius of {root * 1000:.4g} mm: its "
+            f"diameter factor q = {q:.4g} leaves no core under teeth of this depth",
+            worm.attribute_spans.get("lead_angle", worm.attribute_spans.get("diameter_factor", worm.span)),
+            label="too thin a worm", notes=("r_f = q m_x / 2 - h_f must be positive; DIN 3975 worms "
+                                            "have q of about 6 to 20",),
+            help=f"lower the lead angle so that q >= 6: the attribute `lead_angle = {math.floor(lead * 10) / 10:g}deg` "
+                 f"for {z1:g} starts, or `diameter_factor = 10` in its place"))
     given = pair.data.get("given_center_distance")
     if given is not None:
         a = pair.value("reference_center_distance")
