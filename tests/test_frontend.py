@@ -263,3 +263,13 @@ def test_a_unit_mismatch_names_both_kinds() -> None:
     """2 mm / 3 s is no quantity gearlang knows (a length over a time): the error names both."""
     (found,) = compile_text("param x = 2mm / 3s\n", "e.gear").diagnostics
     assert (found.code, found.message) == ("unit-mismatch", "cannot divide a length by a time")
+
+
+@pytest.mark.parametrize("written, help_text", [("module 2mn", "`mm`"), ("module 2MM", "did you mean `mm`"),
+                                                ("gear a (teeth = 2O)", "write `20`")])
+def test_letters_right_after_a_number_are_an_unknown_unit(written: str, help_text: str) -> None:
+    """They were `unit-needs-no-space`, whose help (drop the space) had nothing to drop."""
+    compilation = compile_text(f"train t {{\n    {written}\n    ground f\n}}\n", "u.gear")
+    (found,) = compilation.diagnostics
+    assert found.code == "unknown-unit" and help_text in found.help
+    assert found.span.text == written.split("2")[-1].rstrip(")")

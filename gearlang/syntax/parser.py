@@ -306,8 +306,39 @@ def _percent(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | None:
                  span, label="not a unit", help=f"write the fraction: `{fraction}` (an efficiency, a ratio)")
 
 
+def _unit_names() -> list[str]:
+    """The units the grammar's QUANTITY terminal spells, read from its pattern."""
+    pattern = parser().get_terminal("QUANTITY").pattern.value
+    group = pattern.rsplit(")(?!", 1)[0].rsplit("(", 1)[1]
+    return [u.replace("\\", "") for u in group.split("|")]
+
+
+def _unknown_unit(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | None:
+    """`2mn`, `2MM`, `2O`: letters right after a number that make no unit (lexed as a
+    number and a name, which the parser meets as a unit written after a space)."""
+    token = getattr(exc, "token", None)
+    if not isinstance(exc, UnexpectedToken) or token is None or token.type != "NAME":
+        return None
+    start = token.start_pos or 0
+    if start == 0 or not (source.text[start - 1].isdigit() or source.text[start - 1] == "."):
+        return None
+    name, units = str(token), _unit_names()
+    if name in ("O", "o", "l", "I"):
+        before = source.text[:start]
+        digits = before[len(before.rstrip("0123456789.")):]
+        help_text = f"a digit typed as the letter `{name}`? write `{digits}{'0' if name in 'Oo' else '1'}`"
+    else:
+        off = {u: sum(a != b for a, b in zip(u, name.lower())) for u in units if len(u) == len(name)}
+        one_off = sorted((u for u, n in off.items() if n <= 1), key=lambda u: off[u])
+        help_text = ("did you mean " + " or ".join(f"`{u}`" for u in one_off[:2]) + "?" if one_off else
+                     did_you_mean(name, units) or "units: " + ", ".join(f"`{u}`" for u in units))
+    return error("unknown-unit", f"`{name}` is not a unit", source.span(start, token.end_pos or start),
+                 label="written right after a number", help=help_text)
+
+
 def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
-    misspelt = _synonym(source, exc) or _percent(source, exc) or _misspelt_keyword(source, exc)
+    misspelt = (_synonym(source, exc) or _percent(source, exc) or _unknown_unit(source, exc)
+                or _misspelt_keyword(source, exc))
     if misspelt is not None:
         return misspelt
     code = None if isinstance(exc, UnexpectedCharacters) else _match_known_bad(exc)
