@@ -36,7 +36,7 @@ class SourceFile:
         raw = Path(path).read_bytes()
         if b"\x00" in raw:
             raise UnicodeError("binary file (contains NUL bytes)")
-        return SourceFile.from_text(raw.decode("utf-8"), display or str(path))
+        return SourceFile.from_text(raw.decode("utf-8-sig"), display or str(path))   # a BOM: not text
 
     def line_col(self, offset: int) -> tuple[int, int]:
         """1-based line and column (in characters) of an offset."""

@@ -273,3 +273,16 @@ def test_letters_right_after_a_number_are_an_unknown_unit(written: str, help_tex
     (found,) = compilation.diagnostics
     assert found.code == "unknown-unit" and help_text in found.help
     assert found.span.text == written.split("2")[-1].rstrip(")")
+
+
+def test_a_byte_order_mark_is_not_text(tmp_path: Path) -> None:
+    """Notepad writes one; it was an invisible `unexpected-character` at 1:1."""
+    path = tmp_path / "bom.gear"
+    path.write_bytes(b"\xef\xbb\xbftrain t {\n    ground f\n    gear a (teeth = 20)\n    gear b (teeth = 40)\n"
+                     b"    revolute a, b -> f\n    mesh a -- b\n}\n")
+    assert not compile_file(str(path)).diagnostics.has_errors
+
+
+def test_an_invisible_character_is_named() -> None:
+    (found,) = compile_text("\u00a0train t { ground f }\n", "n.gear").diagnostics
+    assert found.code == "unexpected-character" and "U+00A0 (no-break space)" in found.message

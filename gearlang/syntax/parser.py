@@ -13,6 +13,7 @@ import os
 import io
 import pickle
 import sys
+import unicodedata
 from functools import lru_cache
 from pathlib import Path
 
@@ -359,9 +360,18 @@ def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
     at_end = isinstance(exc, UnexpectedEOF) or (isinstance(exc, UnexpectedToken) and exc.token.type == "$END")
     if code is None and at_end:   # whatever was being written, the file ended inside a block
         code = {"{": "missing-closing-brace", "(": "missing-closing-parenthesis"}.get(_unclosed(source.text) or "")
+    opened = _unclosed_literal(source.text)
+    if opened is not None:
+        at, what = opened
+        close = "`*/`" if what == "comment" else "a `\"` on the same line"
+        return error(f"unclosed-{what}", f"this {what} is never closed",
+                     source.span(at, at + (2 if what == "comment" else 1)),
+                     label=f"the {what} starts here", help=f"close it with {close}")
     if isinstance(exc, UnexpectedCharacters) and code is None:
         char = source.text[start:start + 1]
-        return error("unexpected-character", f"unexpected character `{char}`", span,
+        shown = f"`{char}`" if char.isprintable() and not char.isspace() and char != "\ufeff" else \
+            f"U+{ord(char):04X} ({unicodedata.name(char, 'unnamed').lower()}), which does not show"
+        return error("unexpected-character", f"unexpected character {shown}", span,
                      label="not part of the language",
                      help="remove it; comments start with `//`, strings use double quotes")
     if code is not None:
@@ -373,6 +383,31 @@ def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
     more = "" if len(expected) <= 8 else f" (and {len(expected) - 8} more)"
     return error("syntax-error", f"unexpected {found}", span, label="unexpected here",
                  help=f"expected one of: {shown}{more}" if shown else None)
+
+
+def _unclosed_literal(text: str) -> tuple[int, str] | None:
+    """(offset, "comment" or "string") of a `/*` with no `*/` after it, or of a `"` with no
+    closing one on its line; past `//` comments and closed literals."""
+    i = 0
+    while i < len(text):
+        if text.startswith("//", i):
+            i = text.find("\n", i)
+            if i < 0:
+                return None
+        elif text.startswith("/*", i):
+            close = text.find("*/", i + 2)
+            if close < 0:
+                return i, "comment"
+            i = close + 1
+        elif text[i] == '"':
+            j = i + 1
+            while j < len(text) and text[j] not in '"\n':
+                j += 2 if text[j] == "\\" else 1
+            if j >= len(text) or text[j] == "\n":
+                return i, "string"
+            i = j
+        i += 1
+    return None
 
 
 def _unclosed(text: str) -> str | None:
