@@ -266,6 +266,18 @@ async def test_a_buffer_that_no_longer_parses_answers_for_the_word_under_the_cur
     client.text_document_did_close(types.DidCloseTextDocumentParams(types.TextDocumentIdentifier(uri)))
 
 
+async def test_a_document_never_opened_and_not_on_disk_gets_empty_answers(client: LanguageClient,
+                                                                          tmp_path_factory: pytest.TempPathFactory) -> None:
+    """Completion and formatting of such a URI answered with a FileNotFoundError traceback."""
+    uri = (tmp_path_factory.mktemp("gone") / "nope.gear").as_uri()
+    items = await client.text_document_completion_async(types.CompletionParams(
+        types.TextDocumentIdentifier(uri), types.Position(0, 0)))
+    assert list(items.items) == []
+    edits = await client.text_document_formatting_async(types.DocumentFormattingParams(
+        types.TextDocumentIdentifier(uri), types.FormattingOptions(4, True)))
+    assert edits is None
+
+
 async def test_document_symbols_outline_the_file(client: LanguageClient) -> None:
     uri, _ = _open(client, PLANETARY)
     symbols = await client.text_document_document_symbol_async(types.DocumentSymbolParams(
@@ -337,6 +349,12 @@ async def test_an_edit_to_an_imported_buffer_reaches_the_importer(client: Langua
     hover = _hover_text(await client.text_document_hover_async(types.HoverParams(
         types.TextDocumentIdentifier(main_uri), _position(text, "planet  (teeth", skip=2))))
     assert "teeth 18" in hover
+    # closing the imported buffer unsaved brings back its file on disk (N_p = 21: 5/17
+    # holds again): the importer must be answered again, not left with the buffer's failure
+    client.text_document_did_close(types.DidCloseTextDocumentParams(types.TextDocumentIdentifier(lib_uri)))
+    found = await _diagnostics(client, main_uri, lambda ds: any(d.code == "tip-interference" for d in ds)
+                               and not any(d.code == "requirement-failed" for d in ds))
+    assert all(d.severity != types.DiagnosticSeverity.Error for d in found)
 
 
 @pytest.mark.asyncio(loop_scope="function")

@@ -129,15 +129,15 @@ def speed_lines(body: str, ta: TrainAnalysis) -> list[str]:
         asked = [(None, block.inputs[0], block.held) for block in ta.train.analyses
                  if len(block.inputs) == 1]
     for state, input_, held in dict.fromkeys(asked):
-        where = f"in `{state}`" if state else ("with " + ", ".join(held) + " held" if held else "")
+        where = f" in `{state}`" if state else (" with " + ", ".join(held) + " held" if held else "")
         if engine is None or body == input_:
             continue
         try:
             ratio = engine.ratio(input_, body, tuple(held), state=state)
         except KinematicsError as exc:
-            lines.append(f"w_{body} / w_{input_} {where}: not determined ({exc})")
+            lines.append(f"w_{body} / w_{input_}{where}: not determined ({exc})")
             continue
-        lines.append(f"w_{body} / w_{input_} {where}: {ratio.g}" + (
+        lines.append(f"w_{body} / w_{input_}{where}: {ratio.g}" + (
             f" ≈ {sympy.N(ratio.g, 6)}" if not ratio.g.is_Integer and ratio.g.is_number else ""))
     expanded = ta.graph.expand(body) if ta.graph is not None else [body]
     speed = ta.speeds.get(expanded[0] if expanded else body)

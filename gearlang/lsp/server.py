@@ -52,12 +52,21 @@ class GearlangServer(LanguageServer):
         self.parsed: dict[str, list[LoadedFile]] = {}   # path -> files of its last good parse
         self.waiting: dict[str, asyncio.Task[None]] = {}
         self.opened: dict[str, str] = {}                 # path -> the client's URI of it
+        self.imports: dict[str, set[str]] = {}           # path -> every file it has imported while open
 
     # ------------------------------------------------------------ documents
     def text(self, uri: str) -> tuple[str, str, int | None]:
         """The document's real path, text and version."""
         doc = self.workspace.get_text_document(uri)
         return path_of(uri), doc.source, doc.version
+
+    def readable(self, uri: str) -> bool:
+        """Whether the document has a text: an open buffer, or a file pygls can read."""
+        try:
+            self.workspace.get_text_document(uri).source
+        except (OSError, UnicodeError):
+            return False
+        return True
 
     def changed(self, uri: str) -> None:
         """A buffer opened or changed: publish what is known now, analyse when still; the
@@ -66,9 +75,13 @@ class GearlangServer(LanguageServer):
         self.session.update(uri, text)
         self.refresh(uri)
         self.opened[path] = uri
-        for other, files in list(self.parsed.items()):
-            if other != path and other in self.opened and any(
-                    os.path.realpath(f.source.path) == path for f in files[1:]):
+        self.refresh_importers(path)
+
+    def refresh_importers(self, path: str) -> None:
+        """Refresh the open documents that import `path`, or did while open: one whose import
+        broke and was fixed again no longer lists it in its last good parse."""
+        for other, seen in list(self.imports.items()):
+            if other != path and other in self.opened and path in seen:
                 self.refresh(self.opened[other])
 
     def refresh(self, uri: str) -> None:
@@ -77,6 +90,7 @@ class GearlangServer(LanguageServer):
         now = self.session.snapshot(path)
         if now.files:
             self.parsed[path] = now.files
+            self.imports.setdefault(path, set()).update(os.path.realpath(f.source.path) for f in now.files[1:])
         cached = now.analysis
         self.publish(uri, cached.diagnostics if cached is not None else list(now.compilation.diagnostics))
         if cached is None:
@@ -173,13 +187,15 @@ def build(include_paths: tuple[Path, ...] = ()) -> GearlangServer:
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(ls: GearlangServer, params: types.DidCloseTextDocumentParams) -> None:
         uri = params.text_document.uri
-        ls.session.update(uri, None)
+        ls.session.update(uri, None)   # the file on disk again, for whatever imports it
         ls.parsed.pop(path_of(uri), None)
         ls.opened.pop(path_of(uri), None)
+        ls.imports.pop(path_of(uri), None)
         pending = ls.waiting.pop(uri, None)
         if pending is not None:
             pending.cancel()
         ls.text_document_publish_diagnostics(types.PublishDiagnosticsParams(uri, []))
+        ls.refresh_importers(path_of(uri))
 
     @server.feature(types.TEXT_DOCUMENT_HOVER)
     def hover(ls: GearlangServer, params: types.HoverParams) -> types.Hover | None:
@@ -224,6 +240,8 @@ def build(include_paths: tuple[Path, ...] = ()) -> GearlangServer:
     @server.feature(types.TEXT_DOCUMENT_COMPLETION,
                     types.CompletionOptions(trigger_characters=[".", "(", " "]))
     def complete(ls: GearlangServer, params: types.CompletionParams) -> types.CompletionList:
+        if not ls.readable(params.text_document.uri):
+            return types.CompletionList(False, [])   # never opened and not on disk
         resolver = ls.resolver(params.text_document.uri)
         _, text, _ = ls.text(params.text_document.uri)
         source = SourceFile.from_text(text)
@@ -245,6 +263,8 @@ def build(include_paths: tuple[Path, ...] = ()) -> GearlangServer:
 
     @server.feature(types.TEXT_DOCUMENT_FORMATTING)
     def formatting(ls: GearlangServer, params: types.DocumentFormattingParams) -> list[types.TextEdit] | None:
+        if not ls.readable(params.text_document.uri):
+            return None   # never opened and not on disk
         path, text, _ = ls.text(params.text_document.uri)
         try:
             formatted = format_source(text, path)
