@@ -12,6 +12,7 @@ import argparse
 import difflib
 import os
 import sys
+from pathlib import Path
 from typing import NoReturn, Sequence
 
 from gearlang._version import __version__
@@ -205,6 +206,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _dispatch(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    one = getattr(args, "file", None)
+    if isinstance(one, str) and one != "-" and Path(one).is_dir():   # a command of one file
+        from gearlang.commands.common import usage
+        return usage(args.command, f"{one} is a folder; `gearlang {args.command}` takes one .gear file "
+                                   f"(`gearlang check {one}` checks every file in it)")
     try:
         if args.command == "check":
             from gearlang.commands.check import run_check

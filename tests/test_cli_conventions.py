@@ -339,3 +339,12 @@ def test_cad_of_a_spec_with_errors_reports_them_without_loading_build123d(tmp_pa
     assert done.returncode == 1, done.stderr
     assert "error[teeth-not-integer]" in done.stderr and "Traceback" not in done.stderr
     assert done.stdout.strip() == "False False"
+
+
+@pytest.mark.parametrize("command", ["dump", "states", "plot", "search"])
+def test_a_folder_given_to_a_one_file_command_is_a_misuse(command: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """It was `import-not-a-file` (exit 1), whose help spoke of an import nobody wrote."""
+    folder = str(PLANETARY.parent)
+    assert main([command, folder]) == 2
+    err = capsys.readouterr().err
+    assert f"`gearlang {command}` takes one .gear file" in err and "Traceback" not in err

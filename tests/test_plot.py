@@ -124,3 +124,12 @@ def test_line_of_action_plot_shows_the_reports_approach(tmp_path):
     assert f"tip reach past the involute ({reach - approach:.3g} mm)" in svg
     pair = next(p for p in analyze(spec).trains[0].pairs if p.name == "planet--annulus")
     assert pair.value("approach_length") * 1000 == pytest.approx(approach, rel=1e-9)
+
+
+def test_an_output_whose_suffix_is_no_figure_format_is_a_misuse(tmp_path, capsys) -> None:
+    """`-o plots/x.jpg` made a folder named x.jpg and wrote the figures in it."""
+    target = tmp_path / "plots" / "x.jpg"
+    planetary = Path(__file__).resolve().parent.parent / "examples" / "seed" / "planetary.gear"
+    assert main(["plot", str(planetary), "-o", str(target)]) == 2
+    assert "cannot tell the format from `.jpg`" in capsys.readouterr().err
+    assert not (tmp_path / "plots").exists()

@@ -38,6 +38,9 @@ def _target(args: argparse.Namespace) -> tuple[Path, Path | None, tuple[str, ...
             return f"-o {output} asks for {implied} (its suffix) but --format is {explicit}; " \
                    "drop one, or make them agree"
         return Path(output).parent, Path(output), (implied,)
+    if output and suffix and not Path(output).is_dir():   # x.jpg: no figure format, and no folder
+        return f"-o {output}: cannot tell the format from `{suffix}`: name a " \
+               f"{', '.join(sorted(SUFFIXES))} file, or a folder for every figure"
     fmt = explicit or "svg"
     return Path(output or "."), None, ("svg", "png") if fmt == "both" else (fmt,)
 
