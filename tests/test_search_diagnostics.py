@@ -118,7 +118,18 @@ def test_states_needs_shift_elements(tmp_path: Path, capsys) -> None:
     spec = tmp_path / "spec.gear"
     spec.write_text(PLANETARY.format(domain="= 30", extra=""))
     assert main(["states", str(spec), "--color", "never"]) == 1
-    assert "error[no-shift-elements]" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "error[no-shift-elements]" in err
+    # the help's statements name the train's own bodies: pasted in, they compile (a review
+    # found `brake B1 : sun` offered to a train without a sun)
+    import re
+
+    from gearlang.frontend import compile_text
+    suggested = re.findall(r"`((?:brake|clutch) [^`]+)`", err.split("help:")[1])
+    assert suggested
+    text = spec.read_text()
+    pasted = text[:text.rindex("}")] + "\n".join(f"    {s}" for s in suggested) + "\n}\n"
+    assert not [d.code for d in compile_text(pasted, "s.gear").diagnostics if d.severity.value == "error"]
 
 
 def test_dump_shows_domains_relative_tolerances_and_the_search(capsys) -> None:

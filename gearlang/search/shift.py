@@ -60,9 +60,11 @@ def shift_combinations(train: Train) -> ShiftCombinations:
     """Every subset of the shift elements, smallest first, that leaves one freedom."""
     elements = tuple(train.shift_elements)
     if not elements:
+        moving = [b for b in train.bodies if b != train.ground]
+        brake = f"`brake B1 : {moving[0]}`" if moving else "`brake B1 : sun`"
+        clutch = f", `clutch C1 : {moving[0]} -- {moving[1]}`" if len(moving) > 1 else ""
         raise ShiftError([error("no-shift-elements", f"train `{train.name}` has no clutch or brake",
-                                train.span, help="declare shift elements: `brake B1 : sun`, "
-                                "`clutch C1 : input -- ring`")])
+                                train.span, help=f"declare shift elements with the train's bodies: {brake}{clutch}")])
     if len(elements) > MAX_ELEMENTS:
         raise ShiftError([error("too-many-shift-elements",
                                 f"train `{train.name}` has {len(elements)} shift elements: "
