@@ -783,3 +783,26 @@ def test_a_symbolic_planet_count_is_decided_without_simplify(monkeypatch):
         results, _ = check_train(bound.build())
         assert one(results, "planet-clearance").satisfied is clear, count
     assert float(102 * sympy.sin(sympy.pi / 6)) > 46 > float(102 * sympy.sin(sympy.pi / 7))
+
+
+def test_the_coaxial_helps_shift_as_written_clears_it() -> None:
+    """30/20/72 at m = 1 mm: the help offers x_annulus - x_planet = -0.8284 (4 decimals);
+    pasted in, the meshes' zero-backlash distances differ by 24 nm and coaxial still
+    failed against a tolerance of 1e-9 (found by a review, H35). COAXIAL_TOLERANCE is
+    1e-4 m_n; a shift 0.002 off (about 1e-3 m_n apart) still fails."""
+    import re
+
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    def coaxial(shift: str) -> list:
+        text = ("train t {\n    module 1mm\n    ground frame\n    gear sun (teeth = 30)\n    carrier arm\n"
+                f"    gear planet (teeth = 20) x 3\n    ring annulus (teeth = 72{shift})\n"
+                "    revolute sun, arm, annulus -> frame\n    revolute planet -> arm\n"
+                "    mesh sun -- planet\n    mesh planet -- annulus\n}\n")
+        return [d for d in analyze_compilation(compile_text(text, "c.gear")).diagnostics if d.code == "coaxial"]
+    (unshifted,) = coaxial("")
+    written = re.search(r"x_annulus - x_planet = (-?[0-9.]+)", unshifted.help).group(1)
+    assert written == "-0.8284"
+    assert coaxial(f", profile_shift = {written}") == []
+    assert coaxial(", profile_shift = -0.8264") != []

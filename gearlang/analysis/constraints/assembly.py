@@ -226,6 +226,12 @@ def center(ctx: Context, mesh: Mesh, generic: bool) -> Expr:
 
 # ---------------------------------------------------------------- coaxial
 
+COAXIAL_TOLERANCE = 1e-4
+"""Of the module: two profile-shifted meshes whose zero-backlash centre distances differ by
+less put one planet axis in one place (a shift written to 4 decimals, as the help gives it,
+is off by about 1e-5 m_n; the jam check itself allows 1e-3 m_n of backlash)."""
+
+
 def coaxial(ctx: Context, cluster: Cluster) -> list[ConstraintResult]:
     out: list[ConstraintResult] = []
     if not cluster.parallel:  # bevel planets: the cone geometry is the pair room's
@@ -285,7 +291,8 @@ def _equal_centres(ctx: Context, cluster: Cluster, first: CentralMesh, cm: Centr
         unit = (lambda v: f"{float(v) * 1000:.6g} mm") if sized else (lambda v: f"{float(v):.6g} m")
         if aw0 is not None and awj is not None:
             exact = sympy.Eq(sympy.N(awj, 12), sympy.N(aw0, 12), evaluate=False)
-            satisfied = bool(abs(float(awj) - float(aw0)) <= 1e-9 * abs(float(aw0)))
+            module = next((ctx.gear(g).module for g in gears if ctx.gear(g).module is not None), 1) if sized else 1
+            satisfied = bool(abs(float(awj) - float(aw0)) <= COAXIAL_TOLERANCE * float(module))
             detail = (f"profile shifted: `{cm.mesh.name}` runs at {unit(awj)} and "
                       f"`{first.mesh.name}` at {unit(aw0)} without backlash")
         else:
