@@ -806,3 +806,37 @@ def test_the_coaxial_helps_shift_as_written_clears_it() -> None:
     assert written == "-0.8284"
     assert coaxial(f", profile_shift = {written}") == []
     assert coaxial(", profile_shift = -0.8264") != []
+
+
+STEPPED = """train stepped {
+    module 1mm
+    ground frame
+    gear    sun (teeth = 60)
+    carrier arm
+    body    planet {
+        gear p1 (teeth = 20)
+        gear p2 (teeth = 16)
+    } x N
+    ring    annulus (teeth = 96)
+    revolute sun, arm, annulus -> frame
+    revolute planet -> arm
+    mesh sun -- p1
+    mesh p2 -- annulus
+}
+"""
+
+
+def test_the_spacing_help_offers_the_counts_nearest_the_one_asked_for() -> None:
+    """Stepped planet 60/20-16/96: (N_s N_p2 + N_r N_p1)/(n gcd(20, 16)) = 720/n must be
+    whole (Eq. 1.28), so 7 fails and 2, 3, 4, 5, 6, 8 ... space evenly; the help offered
+    2, 3 or 4 (a review, H35), and now the three nearest 7, each of which assembles."""
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    def spacing(n: int) -> list:
+        result = analyze_compilation(compile_text(STEPPED.replace("x N", f"x {n}"), "s.gear"))
+        return [d for d in result.diagnostics if d.code in ("planet-spacing", "planet-clearance")]
+    (seven,) = spacing(7)
+    assert 720 % 7 != 0 and seven.help == "use 5, 6 or 8 planets"
+    for n in (5, 6, 8):
+        assert 720 % n == 0 and spacing(n) == [], n

@@ -148,8 +148,9 @@ def _spacing_diagnostic(ctx: Context, cluster: Cluster, result: ConstraintResult
     n = planet_count(cluster, ctx)
     good = [k for k in range(2, 13) if spacing_ok(ctx, cluster, meshes, k)
             and all(r.satisfied is not False for r in clearance(ctx, cluster, sympy.Integer(k)))]
-    if good:
-        shown = [str(k) for k in good[:3]]
+    if good:   # the counts nearest the one asked for (7: 6, 8 or 5 before 2, 3 or 4)
+        near = sorted(good, key=lambda k: (abs(k - n), k)) if n.is_number else good
+        shown = [str(k) for k in sorted(near[:3])]
         help_line = "use " + (" or ".join(shown) if len(shown) <= 2 else
                               ", ".join(shown[:-1]) + " or " + shown[-1]) + " planets"
     else:
