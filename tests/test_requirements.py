@@ -331,3 +331,17 @@ def test_a_component_requirement_checks_its_own_instance():
     assert by_instance == {"good": True, "bad": False}
     assert Fraction(30 + 72, 3).denominator == 1 and Fraction(30 + 72, 4).denominator == 2
     assert result.trains[0].requirements[1].to_json()["instance"] == "bad"
+
+
+def test_an_unavailable_contact_ratio_says_why() -> None:
+    """With free tooth counts it said "module or tooth system missing" beside `module 2mm`
+    (a review, H35): now it names the params."""
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    text = ('param Z1 "driver"\nparam Z2 "driven"\ntrain t {\n    module 2mm\n    ground frame\n'
+            "    gear a (teeth = Z1)\n    gear b (teeth = Z2)\n    revolute a, b -> frame\n    mesh a -- b\n"
+            "    require contact_ratio(a -- b) >= 1.2\n}\n")
+    (found,) = [d for d in analyze_compilation(compile_text(text, "r.gear")).diagnostics
+                if d.code == "requirement-unavailable"]
+    assert "depend on Z1, Z2" in found.message and "module" not in found.message

@@ -79,9 +79,25 @@ def _contact_ratio(measure: Measure, train: Train, analysis: Any) -> Expr:
         return exact
     value = getattr(pair, "contact_ratio", None)
     if value is None:
-        raise Unavailable(f"the contact ratio of `{pair.name}` is unknown (module or tooth system missing)",
-                          help="give the gears a tooth size: `module 2mm` on the train")
+        raise _no_contact_ratio(pair, train)
     return sympy.Float(value)
+
+
+def _no_contact_ratio(pair: Any, train: Train) -> Unavailable:
+    """Why a pair has no contact ratio: a worm pair, free tooth counts, or no tooth size."""
+    kind = getattr(getattr(pair, "kind", None), "value", "")
+    if kind == "worm":
+        return Unavailable(f"`{pair.name}` is a worm pair, for which no contact ratio is figured",
+                           help="require `contact_ratio` of a spur, helical, bevel or rack pair")
+    teeth = [train.gears[g].teeth for g in (pair.a, pair.b) if g in train.gears]
+    free = [t for t in teeth if t is not None and not as_expr(t).is_number]
+    if free:
+        names = ", ".join(sorted({str(s) for t in free for s in t.free_symbols}))
+        return Unavailable(f"the contact ratio of `{pair.name}` is figured for numbers only, and its "
+                           f"teeth depend on {names}", help=f"give {names} values (`param {names.split(', ')[0]} "
+                           "= 20`), or require it of the designs `gearlang search` finds")
+    return Unavailable(f"the contact ratio of `{pair.name}` is unknown (module or tooth system missing)",
+                       help="give the gears a tooth size: `module 2mm` on the train")
 
 
 def _center_distance(measure: Measure, train: Train, analysis: Any) -> Expr:
