@@ -146,12 +146,16 @@ def test_rack_contact_ratio_by_hand():
     assert p.contact_ratio == pytest.approx(hand, rel=1e-12)
 
 
-@pytest.mark.parametrize("degrees, expected", [(20, 18), (R(29, 2), 32), (25, 12)])
+@pytest.mark.parametrize("degrees, expected", [(20, 18), (R(29, 2), 31), (25, 12)])
 def test_minimum_teeth_full_depth(degrees, expected):
-    # 2/sin^2(a), compared exactly (issue 11.13): 17.10 at 20 deg -> 18 (the handbooks' 17
-    # accepts a slight undercut), 31.9 at 14.5 deg -> 32, 11.2 at 25 deg -> 12.
+    # DIN 3960's limit, compared exactly (issue 11.13): the rack's straight flank ends at
+    # h = h_fP* - rho_fP* (1 - sin a) = 1.25 - 0.38 (1 - sin a) modules, and z_min = 2 h /
+    # sin^2(a): 17.097 at 20 deg -> 18 (the handbooks' 17 accepts a slight undercut), 30.8 at
+    # 14.5 deg with this rack's fillet -> 31 (Shigley's 2/sin^2 = 31.9 ignores the fillet, a
+    # review found: H35), 11.5 at 25 deg -> 12.
     a = degrees * DEG
-    assert math.ceil(2 / math.sin(float(a)) ** 2) == expected        # by hand
+    h = 1.25 - 0.38 * (1 - math.sin(float(a)))
+    assert math.ceil(2 * h / math.sin(float(a)) ** 2) == expected        # by hand
     t = ToothGeometry(sympy.Integer(expected), MM, MM, a, a, sympy.Integer(0), sympy.Integer(0),
                       sympy.Integer(1), R(5, 4), R(38, 100), False)
     assert minimum_teeth(t.minimum_teeth_exact()) == expected
@@ -179,13 +183,13 @@ def test_profile_shift_removes_undercut():
 
 
 def test_seventeen_teeth_at_twenty_degrees_are_undercut():
-    # issue 11.13: z_min = 2(1 - x)/sin^2(20 deg) = 17.097 at x = 0, so 17 teeth are (just)
-    # undercut: the rack's tip line passes the interference point by
-    # m (1 - 17 sin^2(20 deg)/2) = 2 mm * 0.00568 = 0.0114 mm
+    # issue 11.13: z_min = 2(h - x)/sin^2(20 deg) = 17.097 at x = 0, h = 1.25 - 0.38 (1 -
+    # sin 20deg), so 17 teeth are (just) undercut: the end of the rack's straight flank
+    # passes the interference point by m (h - 17 sin^2(20 deg)/2) = 2 mm * 0.00565 = 0.0113 mm
     _, diags = pair_of(gear("p", 17), gear("w", 60))
     (undercut,) = [d for d in diags if d.code == "undercut"]
     assert "fewer than 18 teeth" in undercut.label
-    depth = 2 * (1 - 17 * math.sin(math.radians(20)) ** 2 / 2)
+    depth = 2 * (1.25 - 0.38 * (1 - math.sin(math.radians(20))) - 17 * math.sin(math.radians(20)) ** 2 / 2)
     assert f"{depth:.3g} mm" in " ".join(undercut.notes)
     _, diags = pair_of(gear("p", 18), gear("w", 60))
     assert "undercut" not in codes(diags)
@@ -1108,3 +1112,27 @@ def test_a_backlash_the_centre_distance_does_not_open_is_named() -> None:
                         2 * 60.2 * (inv(a_prime) - inv(math.radians(20))), rel_tol=1e-9)
     _, codes = _one_pair(pair.format("0.1mm", "60.1359mm"))
     assert "backlash-not-met" not in codes
+
+
+def test_a_deep_rack_with_a_small_fillet_undercuts_sooner() -> None:
+    """The docs' fine_pitch_plastic rack (h_fP* = 1.35, rho_fP* = 0.25): its straight flank
+    ends 1.35 - 0.25 (1 - sin 20deg) = 1.1855 modules out, so z_min = 2 * 1.1855 / sin^2
+    20deg = 20.27 (DIN 3960, by hand) and 20 teeth undercut; the addendum-based 17.10 let
+    them pass (a review, H35)."""
+    h = 1.35 - 0.25 * (1 - math.sin(math.radians(20)))
+    z_min = 2 * h / math.sin(math.radians(20)) ** 2
+    assert 20 < z_min < 21
+    text = ("tooth_system plastic {{\n    pressure_angle 20deg\n    addendum 1\n    dedendum 1.35\n"
+            "    root_fillet 0.25\n}}\ntrain t {{\n    tooth_system plastic\n    module 1mm\n    ground frame\n"
+            "    gear a (teeth = {z})\n    gear b (teeth = 60)\n    revolute a, b -> frame\n    mesh a -- b\n}}\n")
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    def undercut(z: int) -> list:
+        return [d for d in analyze_compilation(compile_text(text.format(z=z), "p.gear")).diagnostics
+                if d.code == "undercut"]
+    (found,) = undercut(20)
+    assert f"{z_min:.6g}" in found.notes[0]
+    depth = 1.0 * (h - 20 * math.sin(math.radians(20)) ** 2 / 2)
+    assert f"by {depth:.3g} mm" in found.notes[0]
+    assert undercut(21) == []

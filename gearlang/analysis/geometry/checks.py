@@ -133,7 +133,7 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
 
 
 def _undercut(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
-    """z < z_min = 2 (h_a* - x) cos(beta) / sin^2 a_t (17.1 at 20 deg, 31.9 at 14.5 deg),
+    """z < z_min = 2 (h_FfP* - x) cos(beta) / sin^2 a_t (17.097 at 20 deg, ISO 53),
     compared exactly; a bevel gear by its virtual teeth z_v = z / cos(delta) (Tredgold's
     back-cone spur gear, seed Fig. 1.29), which is what its generating rack cuts."""
     virtual = pair.data.get("virtual_teeth") or {}
@@ -150,7 +150,7 @@ def _undercut(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
         pair.data.setdefault("undercut_depth", {})[gear.name] = depth
         if not _exactly_positive(depth):
             continue
-        x_needed = num(t.addendum_coeff - z * sympy.sin(t.alpha_t) ** 2 / sympy.cos(t.beta) / 2)
+        x_needed = num(t.flank_end_coeff - z * sympy.sin(t.alpha_t) ** 2 / sympy.cos(t.beta) / 2)
         x_needed = math.ceil(x_needed * 1000 - 1e-9) / 1000   # rounded up: the help must cure it
         bevel = gear.name in virtual
         teeth = (f"{t.teeth} teeth ({_fmt(num(z))} virtual teeth z / cos(delta) on its back cone)"
@@ -160,9 +160,9 @@ def _undercut(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
             f"`{gear.name}` has {teeth}: the generating rack undercuts its flanks",
             _span(gear, "teeth"), label=f"fewer than {z_min} {'virtual ' if bevel else ''}teeth",
             labels=_labels((gear.attribute_spans.get("profile_shift"), "profile shift")),
-            notes=(f"z_min = 2 (h_a* - x) cos(beta) / sin^2(a_t) = {_fmt(num(z_min_exact), 6)} "
-                   f"for this tooth system and profile shift; the rack's tip line passes the "
-                   f"interference point by {num(depth) * 1000:.3g} mm", ),
+            notes=(f"z_min = 2 (h_fP* - rho_fP* (1 - sin a_n) - x) cos(beta) / sin^2(a_t) = {_fmt(num(z_min_exact), 6)} "
+                   f"for this tooth system and profile shift; the end of the rack's straight flank "
+                   f"passes the interference point by {num(depth) * 1000:.3g} mm", ),
             help=(f"give `{gear.name}` more teeth (its back-cone gear needs z / cos(delta) >= "
                   f"{z_min}), or a profile shift of at least {x_needed:.3f} "
                   f"(`profile_shift = {x_needed:.3f}`)") if bevel else

@@ -166,21 +166,28 @@ class ToothGeometry:
         """c = (h_f* - h_a*) m_n: the basic rack's tip-to-root gap."""
         return (self.dedendum_coeff - self.addendum_coeff) * self.module_n
 
+    @property
+    def flank_end_coeff(self) -> Expr:
+        """h_FfP* = h_fP* - rho_fP* (1 - sin a_n): where the generating rack's straight flank
+        ends, above its reference line, in modules (DIN 3960); 1.25 - 0.38 (1 - sin 20deg) =
+        0.99997 for ISO 53, the full-depth addendum of Shigley's Eq. 13-11 up to 3e-5."""
+        return self.dedendum_coeff - self.fillet_coeff * (1 - sympy.sin(self.alpha_n))
+
     @_per_tooth
     def undercut_depth(self) -> Expr:
-        """How far the generating rack's addendum line passes the interference point,
-        in metres: m_n (h_a* - x) - r sin^2 a_t (<= 0: no undercut).
+        """How far the end of the generating rack's straight flank passes the interference
+        point, in metres: m_n (h_FfP* - x) - r sin^2 a_t (<= 0: no undercut).
 
-        The rack's addendum line sits (h_a* - x) m_n from the reference line; it stays
-        clear of the tangent point T when that is at most r sin^2(a_t) (Shigley Eq. 13-11
-        generalised)."""
-        return self.module_n * (self.addendum_coeff - self.x) - self.pitch_radius * sympy.sin(self.alpha_t) ** 2
+        That point sits (h_FfP* - x) m_n from the reference line; the flank stays clear of
+        the tangent point T when that is at most r sin^2(a_t) (DIN 3960's undercut limit;
+        Shigley Eq. 13-11 with the cutter's own flank height)."""
+        return self.module_n * (self.flank_end_coeff - self.x) - self.pitch_radius * sympy.sin(self.alpha_t) ** 2
 
     @_per_tooth
     def minimum_teeth_exact(self) -> Expr:
-        """z_min = 2 (h_a* - x) cos(beta) / sin^2 a_t: fewest teeth free of undercut
-        (17.1 for 20 deg full depth, 31.9 for 14.5 deg; 2 h_a*(1-x)/sin^2 a for h_a* = 1)."""
-        return 2 * (self.addendum_coeff - self.x) * sympy.cos(self.beta) / sympy.sin(self.alpha_t) ** 2
+        """z_min = 2 (h_FfP* - x) cos(beta) / sin^2 a_t: fewest teeth free of undercut
+        (17.097 for ISO 53 at 20 deg, 30.8 with its fillet at 14.5 deg)."""
+        return 2 * (self.flank_end_coeff - self.x) * sympy.cos(self.beta) / sympy.sin(self.alpha_t) ** 2
 
     @_per_tooth
     def form_radius(self) -> Expr:
@@ -203,7 +210,7 @@ class ToothGeometry:
         point; None when the involute starts at the base circle (internal, undercut)."""
         if self.internal:
             return None
-        h_flank = (self.dedendum_coeff - self.fillet_coeff * (1 - sympy.sin(self.alpha_n))) * self.module_n
+        h_flank = self.flank_end_coeff * self.module_n
         along = self.pitch_radius * sympy.sin(self.alpha_t) - (h_flank - self.x * self.module_n) / sympy.sin(self.alpha_t)
         if is_num(along) and num(along) <= 0:
             return None
@@ -224,7 +231,7 @@ class ToothGeometry:
 @functools.lru_cache(maxsize=1024, typed=True)
 def minimum_teeth(z_min_exact: Expr) -> int:
     """The smallest whole tooth count free of undercut, z >= z_min compared exactly: 18 at
-    20 deg full depth (z_min = 17.10), 32 at 14.5 deg (31.9), 12 at 25 deg (11.2).
+    20 deg with ISO 53's rack (z_min = 17.10), 31 at 14.5 deg (30.8), 12 at 25 deg (11.5).
 
     Handbooks quote 17 at 20 deg (KHK, AGMA); that accepts the 0.006 m_n undercut
     (`ToothGeometry.undercut_depth`), which gearlang reports instead of hiding."""
