@@ -1136,3 +1136,26 @@ def test_a_deep_rack_with_a_small_fillet_undercuts_sooner() -> None:
     depth = 1.0 * (h - 20 * math.sin(math.radians(20)) ** 2 / 2)
     assert f"by {depth:.3g} mm" in found.notes[0]
     assert undercut(21) == []
+
+
+def test_nearly_pointed_teeth_warn() -> None:
+    """10 teeth with x = 0.9 against 30, m = 2 mm: the tips (shortened to r_a as the pair
+    gives them) are s_at = d_a (s/d + inv 20deg - inv a_a) = 0.0025 mm thick by hand (ISO
+    21771), a thousandth of the module; only s_at <= 0 was refused (a review, H35)."""
+    from gearlang.analysis.api import analyze_compilation
+    from gearlang.frontend import compile_text
+
+    text = ("train t {{\n    module 2mm\n    ground frame\n    gear a (teeth = 10, profile_shift = {x})\n"
+            "    gear b (teeth = 30)\n    revolute a, b -> frame\n    mesh a -- b\n}}\n")
+    result = analyze_compilation(compile_text(text.format(x=0.9), "t.gear"))
+    (pair,) = result.trains[0].pairs
+    inv = lambda v: math.tan(v) - v
+    alpha, m, r = math.radians(20), 2.0, 10.0
+    r_a, r_b = pair.value("tip_radius_a") * 1000, r * math.cos(alpha)
+    s = m * (math.pi / 2 + 2 * 0.9 * math.tan(alpha))
+    s_at = 2 * r_a * (s / (2 * r) + inv(alpha) - inv(math.acos(r_b / r_a)))
+    assert 0 < s_at < 0.2 * m
+    (thin,) = [d for d in result.diagnostics if d.code == "thin-tips"]
+    assert f"{s_at:.3g} mm" in thin.message
+    calm = analyze_compilation(compile_text(text.format(x=0.5), "t.gear"))
+    assert "thin-tips" not in [d.code for d in calm.diagnostics]

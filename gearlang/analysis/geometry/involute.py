@@ -263,12 +263,24 @@ def tip_fault(tooth: ToothGeometry) -> str | None:
     r_a, r_b = num(tooth.tip_radius), num(tooth.base_radius)
     if r_a <= r_b:
         return f"its tip circle (r_a = {r_a * 1000:.4g} mm) lies inside its base circle (r_b = {r_b * 1000:.4g} mm)"
-    s_t = num(tooth.module_t) * (math.pi / 2 + 2 * num(tooth.x) * math.tan(num(tooth.alpha_n)))
-    a_at = math.acos(r_b / r_a)
-    s_at = 2 * r_a * (s_t / (2 * num(tooth.pitch_radius)) + num(inv(tooth.alpha_t)) - (math.tan(a_at) - a_at))
+    s_at = tip_thickness(tooth)
     if s_at <= 0:
         return f"its teeth come to a point below the tip circle (tip thickness {s_at * 1000:.4g} mm)"
     return None
+
+
+THIN_TIPS = 0.2
+"""Of the normal module: a tip land thinner than this chips and, hardened, goes brittle
+through (handbooks ask 0.2-0.4 m_n); `thin-tips` warns below it."""
+
+
+def tip_thickness(tooth: ToothGeometry) -> float:
+    """s_at = d_a (s_t/d + inv a_t - inv a_at), s_t = m_t (pi/2 + 2 x tan a_n), cos a_at =
+    r_b / r_a (ISO 21771), in metres, of an external gear whose tip lies outside its base."""
+    r_a, r_b = num(tooth.tip_radius), num(tooth.base_radius)
+    s_t = num(tooth.module_t) * (math.pi / 2 + 2 * num(tooth.x) * math.tan(num(tooth.alpha_n)))
+    a_at = math.acos(r_b / r_a)
+    return 2 * r_a * (s_t / (2 * num(tooth.pitch_radius)) + num(inv(tooth.alpha_t)) - (math.tan(a_at) - a_at))
 
 
 @functools.lru_cache(maxsize=1024, typed=True)

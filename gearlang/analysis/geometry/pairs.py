@@ -187,6 +187,8 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
         pair.data["tip_faults"] = faults
         pair.add("center_distance", "E", "operating centre distance E = u_pi + u_po", center, "mm", "Eq. 1.5")
         return
+    pair.data["thin_tips"] = {g.name: s for g, t in ((g1, t1), (g2, t2)) if not t.internal and is_num(
+        t.tip_radius, t.x, t.alpha_t, t.module_n) and (s := inv_.tip_thickness(t)) < inv_.THIN_TIPS * num(t.module_n)}
     pair.add("clearance", "c", "clearance (h_f* - h_a*) m_n", t1.clearance, "mm")
     pair.add("center_distance", "E", "operating centre distance E = u_pi + u_po", center, "mm", "Eq. 1.5")
     pair.add("operating_pressure_angle", "alpha_wt", "operating (working) transverse pressure angle",
