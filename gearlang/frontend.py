@@ -68,10 +68,17 @@ def compile_loaded(loaded: LoadedFile | None, diagnostics: Diagnostics) -> Compi
     return Compilation(_elaborate(loaded, diagnostics, by_train), diagnostics, by_train)
 
 
+def search_paths(include_paths: Iterable[Path | str] | Path | str) -> tuple[Path, ...]:
+    """The import search folders; one path given alone is one folder, not its letters."""
+    if isinstance(include_paths, (str, Path)):
+        include_paths = (include_paths,)
+    return tuple(Path(p) for p in include_paths)
+
+
 def compile_file(path: str | Path, *, include_paths: Iterable[Path | str] = ()) -> Compilation:
     """Compile the file at `path` (shown in diagnostics as given)."""
     diagnostics = Diagnostics()
-    loader = Loader(diagnostics, tuple(Path(p) for p in include_paths))
+    loader = Loader(diagnostics, search_paths(include_paths))
     return compile_loaded(loader.load_path(Path(path), str(path)), diagnostics)
 
 
@@ -79,7 +86,7 @@ def compile_text(text: str, path: str = "<string>", *, include_paths: Iterable[P
                  folder: Path | None = None) -> Compilation:
     """Compile spec text; imports resolve in `folder` (if given), stdlib/ and include paths."""
     diagnostics = Diagnostics()
-    loader = Loader(diagnostics, tuple(Path(p) for p in include_paths))
+    loader = Loader(diagnostics, search_paths(include_paths))
     return compile_loaded(loader.load_text(text, path, folder), diagnostics)
 
 

@@ -138,3 +138,25 @@ def test_drive_lines_work_in_every_block():
     assert sympy.simplify(by_block[1, "arm"] - 1000 * rpm * sympy.Rational(30, 102)) == 0
     assert sympy.simplify(by_block[2, "sun"] - 500 * rpm * sympy.Rational(102, 30)) == 0
     assert by_block[1, "annulus"] == 0 == by_block[2, "annulus"]
+
+
+def test_one_name_or_path_given_alone_is_one_not_its_letters() -> None:
+    """`held="annulus"` was read letter by letter ("unknown body `a`"), and so was
+    `include_paths="/tmp"` (silently); a review found both (H34)."""
+    import gearlang
+
+    planetary = str(Path(__file__).resolve().parent.parent / "examples" / "seed" / "planetary.gear")
+    result = gearlang.analyze(planetary, include_paths="/tmp")
+    assert result.ratio("sun", "arm", held="annulus").g == sympy.Rational(5, 17)   # Willis: 30/(30+72)
+    assert result.ratio("sun", "arm", held=["annulus"]).g == sympy.Rational(5, 17)
+
+
+def test_the_python_errors_say_where_and_how_many() -> None:
+    import gearlang
+
+    text = "train t {\n ground f\n gear a (teeth = x)\n gear b (teeth = y)\n mesh a -- c\n}\n"
+    with pytest.raises(gearlang.GearlangError) as raised:
+        gearlang.load(text)
+    assert str(raised.value).startswith("<string>:") and "(and 2 more: see .diagnostics)" in str(raised.value)
+    with pytest.raises(KeyError, match="the file has 3 errors"):
+        gearlang.analyze(text).ratio("a", "b")

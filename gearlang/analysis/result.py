@@ -412,9 +412,9 @@ class TrainAnalysis(Displayable):
     def ratio(self, input: str, output: str, held: Iterable[str] = (),
               state: str | None = None, engaged: Iterable[str] = ()) -> Ratio:
         """g = w_out/w_in and i = w_in/w_out with `held` members still (and a state's
-        shift elements engaged). Raises `KinematicsError` if not 1-dof in that setting."""
-        return self.solver.ratio(input, output, held=tuple(held), state=state,
-                                 engaged=tuple(engaged))
+        shift elements engaged). Raises `KinematicsError` if not 1-dof in that setting.
+        One name may stand for a list of one: `held="annulus"`."""
+        return self.solver.ratio(input, output, held=_names(held), state=state, engaged=_names(engaged))
 
 
 @dataclass(repr=False)
@@ -433,7 +433,10 @@ class AnalysisResult(Displayable):
         """The named train's analysis (the first one by default)."""
         if name is None:
             if not self.trains:
-                raise KeyError("no trains were analysed")
+                errors = [d for d in self.diagnostics if d.severity.value == "error"]
+                raise KeyError(f"no trains were analysed: the file has {len(errors)} error"
+                               f"{'s' if len(errors) != 1 else ''} (see .diagnostics), the first: "
+                               f"{errors[0].located()}" if errors else "no trains were analysed: the file declares none")
             return self.trains[0]
         for train in self.trains:
             if train.name == name:
@@ -441,9 +444,9 @@ class AnalysisResult(Displayable):
         raise KeyError(name)
 
     def ratio(self, input: str, output: str, held: Iterable[str] = (),
-              state: str | None = None, train: str | None = None) -> Ratio:
+              state: str | None = None, train: str | None = None, engaged: Iterable[str] = ()) -> Ratio:
         """The ratio in the named (default: first) train; see `TrainAnalysis.ratio`."""
-        return self.train(train).ratio(input, output, held=held, state=state)
+        return self.train(train).ratio(input, output, held=held, state=state, engaged=engaged)
 
     @property
     def has_errors(self) -> bool:
@@ -458,6 +461,11 @@ class AnalysisResult(Displayable):
             return f"<AnalysisResult {name}: {errors} error{'s' if errors != 1 else ''}>"
         count = f"{len(self.trains)} train{'s' if len(self.trains) != 1 else ''}"
         return f"<AnalysisResult {name}: {'; '.join([count] + [t.summary() for t in self.trains])}>"
+
+
+def _names(names: Iterable[str] | str) -> tuple[str, ...]:
+    """A list of member names; a bare string is one name, not its letters."""
+    return (names,) if isinstance(names, str) else tuple(names)
 
 
 class KinematicsError(ValueError):

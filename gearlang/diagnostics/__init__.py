@@ -42,6 +42,11 @@ class Diagnostic:
     notes: tuple[str, ...] = ()
     help: str | None = None
 
+    def located(self) -> str:
+        """`file:line:col: severity[code]: message`, one line (the Python API's messages)."""
+        where = f"{self.span.file}:{self.span.line}:{self.span.column}: " if self.span else ""
+        return f"{where}{self.severity.value}[{self.code}]: {self.message}"
+
     def to_json(self) -> dict[str, object]:
         data: dict[str, object] = {
             "code": self.code,
@@ -91,7 +96,9 @@ class GearlangError(Exception):
     def __init__(self, diagnostics: Iterable[Diagnostic]):
         self.diagnostics: tuple[Diagnostic, ...] = tuple(diagnostics)
         first = self.diagnostics[0] if self.diagnostics else None
-        super().__init__(f"{first.code}: {first.message}" if first else "gearlang error")
+        more = len(self.diagnostics) - 1
+        super().__init__(first.located() + (f" (and {more} more: see .diagnostics)" if more > 0 else "")
+                         if first else "gearlang error")
 
 
 class InternalError(Exception):

@@ -31,7 +31,7 @@ from gearlang.analysis.api import analyze_model, analyze_train
 from gearlang.analysis.deadline import TrainBudget
 from gearlang.analysis.result import AnalysisResult, TrainAnalysis
 from gearlang.diagnostics import Diagnostic, Diagnostics, GearlangError
-from gearlang.frontend import Compilation, compile_loaded, looks_like_text
+from gearlang.frontend import Compilation, compile_loaded, looks_like_text, search_paths
 from gearlang.limits import current
 from gearlang.semantics.imports import LoadedFile, Loader
 from gearlang.session.reuse import Unmappable, shape, transplant
@@ -161,7 +161,7 @@ class Session:
 
     def __init__(self, include_paths: Iterable[str | Path] = ()) -> None:
         """`include_paths`: the folders imports resolve in after the file's own and stdlib/."""
-        self.include_paths: tuple[Path, ...] = tuple(Path(p) for p in include_paths)
+        self.include_paths: tuple[Path, ...] = search_paths(include_paths)
         self.buffers: dict[str, str] = {}   # unsaved editor buffers by real path, read first
         self._trees: _Lru[_Tree] = _Lru(512)
         self._compilations: _Lru[Compilation] = _Lru(16)
