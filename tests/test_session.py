@@ -133,3 +133,18 @@ def test_text_is_compiled_as_gearlang_compile_does() -> None:
     session = Session()
     text = "train t {\n    gear a (teeth = )\n}\n"
     assert [d.code for d in session.check(text)] == [d.code for d in gearlang.compile(text).diagnostics]
+
+
+def test_an_import_that_is_only_an_unsaved_buffer_resolves(tmp_path) -> None:
+    """A new file typed in the editor and not saved yet: its importer said import-not-found
+    (imports were looked for on disk before the buffers were read; a review, H34)."""
+    lib, main = tmp_path / "lib.gear", tmp_path / "main.gear"
+    session = Session()
+    session.update(str(lib), 'param Nd = 20 "driver"\nparam Nw = 40 "wheel"\n')
+    session.update(str(main), "import lib\ntrain t {\n    module 2mm\n    ground frame\n    gear a (teeth = Nd)\n"
+                              "    gear b (teeth = Nw)\n    revolute a, b -> frame\n    mesh a -- b\n"
+                              "    require ratio(a -> b) == -1/2\n}\n")
+    assert not lib.exists() and not main.exists()
+    assert [d.code for d in session.analyze(str(main)).diagnostics] == []
+    session.update(str(lib), None)   # closed unsaved: gone
+    assert "import-not-found" in [d.code for d in session.analyze(str(main)).diagnostics]

@@ -138,6 +138,14 @@ class Loader:
         roots.extend((Path(p), parts) for p in self.include_paths)
         return roots
 
+    def _present(self, candidate: Path) -> bool:
+        """Whether an import's candidate file is there to read (a session's unsaved buffers
+        count too: gearlang.session)."""
+        try:
+            return candidate.exists() or candidate.is_symlink()
+        except OSError:  # e.g. a name longer than the file system allows
+            return False
+
     def _resolve(self, decl: ast.ImportDecl, importer: LoadedFile) -> LoadedFile | None:
         tried = []
         for root, parts in self._roots(decl, importer):
@@ -145,11 +153,7 @@ class Loader:
                 continue
             candidate = root.joinpath(*parts[:-1], parts[-1] + ".gear")
             tried.append(display_path(candidate))
-            try:
-                present = candidate.exists() or candidate.is_symlink()
-            except OSError:  # e.g. a name longer than the file system allows
-                present = False
-            if not present:
+            if not self._present(candidate):
                 continue
             real = os.path.realpath(candidate)
             real_root = os.path.realpath(root)

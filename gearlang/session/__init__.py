@@ -146,6 +146,10 @@ class _SessionLoader(Loader):
             return SourceFile.from_text(text, display)
         return super()._read(path, display, at)
 
+    def _present(self, candidate: Path) -> bool:
+        assert self.session is not None
+        return os.path.realpath(candidate) in self.session.buffers or super()._present(candidate)
+
     def _parse(self, source: SourceFile) -> ast.File:
         assert self.session is not None
         return self.session.tree(source)
