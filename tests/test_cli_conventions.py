@@ -348,3 +348,10 @@ def test_a_folder_given_to_a_one_file_command_is_a_misuse(command: str, capsys: 
     assert main([command, folder]) == 2
     err = capsys.readouterr().err
     assert f"`gearlang {command}` takes one .gear file" in err and "Traceback" not in err
+
+
+def test_states_of_a_file_without_a_train_is_a_misuse(capsys: pytest.CaptureFixture[str]) -> None:
+    """It printed nothing and exited 0 (a review, H34), where analyze and cad explain."""
+    iso53 = ROOT / "stdlib" / "tooth_systems" / "iso53.gear"
+    assert main(["states", str(iso53)]) == 2
+    assert "declares no `train`" in capsys.readouterr().err

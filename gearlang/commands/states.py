@@ -11,7 +11,7 @@ import sys
 from typing import Any
 
 from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, compile_input, display_name,
-                                      include_paths, internal_error, use_colour)
+                                      include_paths, internal_error, usage, use_colour)
 from gearlang.diagnostics import Diagnostic, did_you_mean, error
 
 
@@ -38,6 +38,9 @@ def run(args: argparse.Namespace) -> int:
             sys.stderr.write(render_all(diagnostics, colour))
             return EXIT_ERRORS
         trains = list(compilation.model.trains)
+        if not trains:   # a library of params or components: as `analyze` and `cad` say
+            return usage("states", f"{display_name(str(args.file))} declares no `train`; there are no "
+                                   "shift elements to combine")
         if args.train is not None:
             chosen = [t for t in trains if t.name == args.train]
             if not chosen:
