@@ -234,6 +234,22 @@ async def test_completion_offers_keywords_attributes_units_and_names(client: Lan
         types.TextDocumentIdentifier(simpson_uri), _position(simpson, "gs.front_ring", skip=3)))
     assert {"sun", "front_ring", "rear_carrier"} <= {i.label for i in member.items}
 
+    async def simpson_labels(position: types.Position) -> set[str]:
+        items = await client.text_document_completion_async(types.CompletionParams(
+            types.TextDocumentIdentifier(simpson_uri), position))
+        return {i.label for i in items.items}
+    # a one-line analyze block (the file's own style), a comment, a tooth count: a review
+    # found body names after `analyze { `, members inside `// gs.`, units after `teeth = 20`
+    line = "analyze { input input  output output  states first"
+    assert {"input", "output", "held", "tables"} <= await simpson_labels(_position(simpson, line, skip=10))
+    assert "output" in await simpson_labels(_position(simpson, line, skip=len("analyze { input input  ")))
+    assert "first" in await simpson_labels(_position(simpson, line, skip=len(line) - len("first")))
+    commented = simpson.replace(line, "// gs. " + line)
+    client.text_document_did_change(types.DidChangeTextDocumentParams(
+        types.VersionedTextDocumentIdentifier(version=2, uri=simpson_uri),
+        [types.TextDocumentContentChangeWholeDocument(text=commented)]))
+    assert await simpson_labels(_position(commented, "// gs.", skip=6)) == set()
+
 
 async def test_a_buffer_that_no_longer_parses_answers_for_the_word_under_the_cursor(
         client: LanguageClient, tmp_path_factory: pytest.TempPathFactory) -> None:

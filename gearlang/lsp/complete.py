@@ -11,6 +11,8 @@ anywhere an expression or a reference goes, the names in scope.
 from __future__ import annotations
 
 import re
+from typing import Callable
+
 from lsprotocol import types
 
 from gearlang.lsp.index import Definition, Resolver, block_definitions, file_definitions
@@ -58,12 +60,17 @@ def complete(resolver: Resolver, text: str, at: int, parsed_at: int | None = Non
     """The completion items for offset `at` of the document's `text`; `parsed_at` is the
     same place in the resolver's text when that is an older one (the last that parsed)."""
     line_start = text.rfind("\n", 0, at) + 1
-    before = text[line_start:at]
     clean = _strip_comments(text[:at])
+    last = len(text[:at].rstrip()) - 1
+    if last >= 0 and clean[last] == " ":
+        return []   # in a comment or a string: nothing of the language to offer
+    before = clean[line_start:at]
     block = _top_block(clean)
     stripped = clean[block[1]:] if block is not None else ""
     names = lambda: _in_scope(resolver, block[0] if block else None)  # noqa: E731
     number = re.search(r"(?<![A-Za-z_\d.])\d+(?:\.\d*)?([A-Za-z/*]*)$", before)
+    if number and re.search(r"\bteeth\s*=\s*[\d.]+$", before):
+        return []   # a tooth count takes no unit
     if number:
         typed = number.group(1)
         return [types.CompletionItem(u, kind=types.CompletionItemKind.Unit, detail="unit")
@@ -88,14 +95,7 @@ def complete(resolver: Resolver, text: str, at: int, parsed_at: int | None = Non
     inner = _inner_block(stripped)
     at_start = re.fullmatch(r"\s*\w*", before) is not None
     if inner == "analyze":
-        key = re.match(r"\s*(\w+)\b", before)
-        if key and key.group(1) in ("tables", "table") and not at_start:
-            return _keywords(TABLES, "table")
-        if key and key.group(1) in ("states", "state") and not at_start:
-            return _names([d for d in names() if d.kind == "state"]) + _keywords(("all",), "")
-        if at_start:
-            return _keywords(ANALYZE_KEYS, "analyze key")
-        return _names([d for d in names() if d.kind not in ("param", "series")])
+        return _analyze_item(stripped, at_start, names)
     if inner == "search":
         return _keywords(SEARCH_KEYS, "search") if at_start else _names(names())
     if inner == "states":
@@ -107,6 +107,26 @@ def complete(resolver: Resolver, text: str, at: int, parsed_at: int | None = Non
     if re.match(r"\s*tooth_system\s+\w*$", before):
         return _names([d for d in names() if d.kind == "tooth_system"])
     return _names(names())
+
+
+def _analyze_item(block: str, at_start: bool, names: Callable[[], list[Definition]]) -> list[types.CompletionItem]:
+    """Inside `analyze { ... }`, on one line or many: the key the cursor's words follow
+    decides (a table after `tables`, a state after `states`, keys after a finished
+    `input NAME`), else the train's members."""
+    seg = block[block.rfind("{") + 1:]
+    words = re.findall(r"[A-Za-z_]\w*", seg)
+    done = words[:-1] if re.search(r"[A-Za-z_]\w*$", seg) else words
+    keys = [i for i, w in enumerate(done) if w in ANALYZE_KEYS]
+    key = done[keys[-1]] if keys else None
+    value = done[keys[-1] + 1:] if keys else done
+    if key in ("tables", "table") and not (at_start and value):
+        return _keywords(TABLES, "table")
+    if key in ("states", "state") and not (at_start and value):
+        return _names([d for d in names() if d.kind == "state"]) + _keywords(("all",), "")
+    if key is None or at_start or (value and key in ("input", "output")):
+        return _keywords(ANALYZE_KEYS, "analyze key")
+    members = _names([d for d in names() if d.kind not in ("param", "series")])
+    return members + (_keywords(ANALYZE_KEYS, "analyze key") if value else [])   # `held a b`, or the next key
 
 
 def _strip_comments(text: str) -> str:
