@@ -249,3 +249,10 @@ def test_formatting_changes_no_report(name: str, tmp_path: Path) -> None:
     formatted = format_source(text)
     before, after = (json.loads(report(analyze(t), "json", "spec.gear")) for t in (text, formatted))
     assert after == before
+
+
+def test_classic_mac_line_ends_format_as_lines() -> None:
+    """A lone CR is a line break (gearlang.source); the formatter read the raw text, where
+    `//\\r` ran on, and crashed on `import//\\rA` (found by test_random_grammar_sentences)."""
+    assert format_source("// pair\rtrain t {\r    ground f\r}\r") == "// pair\ntrain t {\n    ground f\n}\n"
+    assert "A" in format_source("import//\rA")

@@ -52,6 +52,7 @@ def format_source(text: str, path: str = "<string>") -> str:
 
     text = text.replace("\r\n", "\n")
     source = SourceFile.from_text(text, path)
+    text = source.text   # a lone CR is a line break there too (the formatter reads this text)
     before = parse(source)
     try:
         out = _Formatter(text, _parser().parse(text)).file()
