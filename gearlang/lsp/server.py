@@ -253,8 +253,8 @@ def build(include_paths: tuple[Path, ...] = ()) -> GearlangServer:
             # the cursor's place there, or where the edit that broke the parse begins
             where = unchanged_offset(parsed, source.text, at)
             return types.CompletionList(False, completion.complete(
-                resolver, text, at, edit_start(parsed, source.text) if where is None else where))
-        return types.CompletionList(False, completion.complete(resolver, text, at))
+                resolver, source.text, at, edit_start(parsed, source.text) if where is None else where))
+        return types.CompletionList(False, completion.complete(resolver, source.text, at))
 
     @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
     def symbols(ls: GearlangServer, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
