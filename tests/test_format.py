@@ -40,7 +40,7 @@ def ast_of(text: str) -> object:
 def assert_formats_well(text: str) -> str:
     out = format_source(text)
     assert ast_of(out) == ast_of(text)
-    assert comments(out) == comments(text.replace("\r\n", "\n"))
+    assert comments(out) == comments(SourceFile.from_text(text.replace("\r\n", "\n")).text)   # line ends as read
     assert format_source(out) == out, "formatting twice differs from once"
     assert out == "" or out.endswith("\n") and not out.endswith("\n\n")
     assert all(line == line.rstrip() or "/*" in out for line in out.split("\n"))
