@@ -61,6 +61,15 @@ def test_every_example_stdlib_file_and_doc_snippet(name: str, text: str) -> None
     assert_formats_well(text)
 
 
+SHIPPED = [(n, t) for n, t in _corpus() if n.endswith(".gear")]
+
+
+@pytest.mark.parametrize("name,text", SHIPPED, ids=[n for n, _ in SHIPPED])
+def test_every_shipped_file_is_in_the_canonical_layout(name: str, text: str) -> None:
+    """`gearlang --help` offers `fmt --check examples/`: the project's own files pass it."""
+    assert format_source(text) == text, f"run `gearlang fmt {name}`"
+
+
 CASES = [
     ("spaces around `=`, `->`, `--`, `+`, `-`; none around `*`, `/`, `^`; `;` splits lines",
      'param a=-(1+2)*3/4^-2 "x"\n'
