@@ -7,12 +7,20 @@ seconds, the analysis' (kinematics, constraints, pair geometry, requirements: wh
 `gearlang check` prints) replace them. An analysis already cached for the same content
 is published at once. Hover, go to definition, completion, symbols and formatting read
 the syntax trees and the model of the same session.
+
+Analyses run on one thread of their own (`GearlangServer.analysed`), one at a time, so a
+long one (seconds, for a noncircular pair) never holds up completion, hover of another
+word, or the front end's answer to the next keystroke; the session's caches are locked
+for it. Off the main thread the symbolic budget is kept by its cooperative checks only
+(gearlang.analysis.deadline): one long sympy call there runs to its end, on that thread.
 """
 
 from __future__ import annotations
 
 import asyncio
+import contextvars
 import os
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +28,7 @@ from lsprotocol import types
 from pygls.lsp.server import LanguageServer
 
 from gearlang._version import __version__
+from gearlang.analysis.result import AnalysisResult
 from gearlang.diagnostics import Diagnostic, GearlangError, error
 from gearlang.lsp import complete as completion
 from gearlang.lsp.hover import describe
@@ -53,6 +62,7 @@ class GearlangServer(LanguageServer):
         self.waiting: dict[str, asyncio.Task[None]] = {}
         self.opened: dict[str, str] = {}                 # path -> the client's URI of it
         self.imports: dict[str, set[str]] = {}           # path -> every file it has imported while open
+        self.worker = ThreadPoolExecutor(1, thread_name_prefix="gearlang-analysis")
 
     # ------------------------------------------------------------ documents
     def text(self, uri: str) -> tuple[str, str, int | None]:
@@ -105,8 +115,21 @@ class GearlangServer(LanguageServer):
         path, _, now = self.text(uri)
         if now != version:
             return
+        diagnostics = await self.off_loop(self.analysis_diagnostics, path)
+        if self.text(uri)[2] != version:   # edited while it ran: the next analysis publishes
+            return
         self.waiting.pop(uri, None)
-        self.publish(uri, self.analysis_diagnostics(path))
+        self.publish(uri, diagnostics)
+
+    async def off_loop(self, function: Any, *args: Any) -> Any:
+        """`function(*args)` on the analysis thread, the event loop free meanwhile."""
+        context = contextvars.copy_context()   # the limits in force (gearlang.limits) go along
+        return await asyncio.get_running_loop().run_in_executor(self.worker, context.run, function, *args)
+
+    async def analysed(self, path: str) -> AnalysisResult:
+        """The analysis of the file as it stands: from the cache, or made on the analysis
+        thread (behind any analysis already running there)."""
+        return await self.off_loop(self.session.analyze, path)
 
     def analysis_diagnostics(self, path: str) -> list[Diagnostic]:
         """`gearlang check`'s diagnostics; a failure of gearlang itself is `internal-error`."""
@@ -198,7 +221,7 @@ def build(include_paths: tuple[Path, ...] = ()) -> GearlangServer:
         ls.refresh_importers(path_of(uri))
 
     @server.feature(types.TEXT_DOCUMENT_HOVER)
-    def hover(ls: GearlangServer, params: types.HoverParams) -> types.Hover | None:
+    async def hover(ls: GearlangServer, params: types.HoverParams) -> types.Hover | None:
         found = _at(ls, params.text_document.uri, params.position)
         if found is None:
             return None
@@ -213,8 +236,8 @@ def build(include_paths: tuple[Path, ...] = ()) -> GearlangServer:
         path = path_of(params.text_document.uri)
         block = enclosing(resolver.root, at)
         train = block.name.text if block is not None and type(block).__name__ == "TrainDecl" else None
-        result = ls.session.analyze(path) if definition.kind != "param" else None
         model = ls.session.compile(path).model
+        result = await ls.analysed(path) if definition.kind != "param" else None
         text = describe(definition, ".".join(parts[: index + 1]), train, model, result)
         source = resolver.root.source
         first = start + sum(len(p) + 1 for p in parts[:index])

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -64,29 +65,38 @@ HOOK_IGNORE: dict[str, frozenset[tuple[str, str]]] = {
 
 
 class _Lru(Generic[V]):
-    """A small least-recently-used map: editors revisit a handful of versions at most."""
+    """A small least-recently-used map: editors revisit a handful of versions at most.
+    Locked, as the language server analyses on a thread of its own while it answers."""
 
     def __init__(self, size: int) -> None:
         self.size = size
         self.items: OrderedDict[Hashable, V] = OrderedDict()
         self.hits = 0
         self.misses = 0
+        self._lock = threading.Lock()
 
     def get(self, key: Hashable) -> V | None:
-        value = self.items.get(key)
-        if value is None:
-            self.misses += 1
-            return None
-        self.hits += 1
-        self.items.move_to_end(key)
-        return value
+        with self._lock:
+            value = self.items.get(key)
+            if value is None:
+                self.misses += 1
+                return None
+            self.hits += 1
+            self.items.move_to_end(key)
+            return value
+
+    def peek(self, key: Hashable) -> V | None:
+        """The value if cached, counted neither as a hit nor a miss."""
+        with self._lock:
+            return self.items.get(key)
 
     def put(self, key: Hashable, value: V) -> V:
-        self.items[key] = value
-        self.items.move_to_end(key)
-        while len(self.items) > self.size:
-            self.items.popitem(last=False)
-        return value
+        with self._lock:
+            self.items[key] = value
+            self.items.move_to_end(key)
+            while len(self.items) > self.size:
+                self.items.popitem(last=False)
+            return value
 
 
 def digest(text: str) -> bytes:
@@ -210,7 +220,7 @@ class Session:
         """The compilation, the files loaded for it and the analysis if one is cached for
         this content (never run here), from one load: what an editor needs per keystroke."""
         compilation, key, files = self._compile(path_or_text)
-        result = self._analyses.items.get(key)
+        result = self._analyses.peek(key)
         if result is not None:
             result = replace(result, trains=list(result.trains), diagnostics=list(result.diagnostics))
         return Snapshot(compilation, files, result)
