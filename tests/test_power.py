@@ -10,10 +10,12 @@ import pytest
 import sympy
 from hypothesis import given, settings, strategies as st
 
+from gearlang.analysis.api import analyze
 from gearlang.analysis.power import circulating_power, mesh_loads, mesh_speeds
 from tests.modelkit import TrainKit, planetary
 
 ROOT = Path(__file__).resolve().parents[1]
+R = sympy.Rational
 
 
 def by_mesh(flow):
@@ -491,3 +493,49 @@ def test_a_block_that_asks_for_power_says_why_it_has_none():
     assert "no-mesh-powers" not in [d.code for d in quiet.diagnostics]
     # one input and one output: the flow is there and nothing is said
     assert "no-mesh-powers" not in [d.code for d in analyze(text).diagnostics]
+
+
+FERGUSSON_SPEC = """
+train f {
+    module 1mm
+    ground frame
+    gear sun (teeth = 18)
+    carrier arm
+    gear planet (teeth = 27) x 3
+    ring r1 (teeth = 72)
+    ring r2 (teeth = 75)
+    revolute sun, arm, r1, r2 -> frame
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- r1
+    mesh planet -- r2
+    analyze { input sun  output r2  held r1 }
+    analyze { input sun  output arm  held r1 }
+    REQUIRE
+}
+"""
+
+
+@pytest.mark.parametrize("require,measured", [
+    # block 1 is test_fergusson_one_planet_by_hand: P_max/P_in = 1 in the ground frame, but
+    # the r1 mesh rolls 124/5 of the input power relative to the arm: the measure reads the
+    # larger, as the `circulating-power` note does.
+    ("circulating_power(block = 1) <= 2", R(124, 5)),
+    # block 2, the arm the output with r1 held: w_a = 18/90 = 1/5, T_a = -5 for T_s = 1 (power
+    # balance) and T_r1 = 4; r2 turns unloaded, its mesh carries nothing. Rolling: the sun mesh
+    # (-1)(1 - 1/5) = -4/5, the r1 mesh (-4)(0 - 1/5) = 4/5; absolute: the sun's mesh 1, the
+    # held r1's 0. The largest is the sun's absolute 1.
+    ("circulating_power(block = 2) <= 2", 1),
+    ("circulating_power <= 2", R(124, 5)),    # without options: the worst block
+])
+def test_the_circulating_power_measure_reads_the_worst_mesh_of_either_frame(require: str, measured) -> None:
+    result = analyze(FERGUSSON_SPEC.replace("REQUIRE", f"require {require}"))
+    (req,) = result.trains[0].requirements
+    assert req.measured == measured
+    assert req.satisfied is bool(measured <= 2)
+
+
+def test_the_circulating_power_of_a_block_without_a_power_flow_is_an_error() -> None:
+    result = analyze(FERGUSSON_SPEC.replace("REQUIRE", "require circulating_power(block = 3) < 2"))
+    (d,) = [d for d in result.diagnostics if d.code == "requirement-unavailable"]
+    assert d.severity.value == "error" and "block 3" in d.message and "are 1, 2" in d.message

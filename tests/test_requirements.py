@@ -285,12 +285,15 @@ def test_ratio_of_a_two_dof_train_cannot_be_measured():
 
 def test_circulating_power_measure():
     # One-planet Fergusson, ring 1 held: the absolute mesh powers never exceed the input
-    # (circulating ratio 1), see tests/test_power.py for the derivation.
+    # (P_max/P_in = 1), but for the example's teeth (Ns 18, Nr1 72, Nr2 75; the derivation is
+    # tests/test_power.py's) the ring-1 mesh takes T_r1 = 124 T_s against w_a = w_s/5: it
+    # rolls 124/5 of the input power relative to the arm. The measure reads the larger, as the `circulating-power` note does.
     text = open(__import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "seed" /
                 "fergusson.gear").read()
     text = text.replace("require planets_evenly_spaced", "require circulating_power <= 1")
     _, train, codes = run(text)
-    assert [r.satisfied for r in train.requirements] == [True, True]
+    assert [r.satisfied for r in train.requirements] == [False, True]
+    assert train.requirements[0].measured == sympy.Rational(124, 5)
 
 
 def test_lengths_show_in_millimetres_in_json():

@@ -158,6 +158,10 @@ def _mobility(kind: str) -> Callable[[Measure, Train, Any], Expr]:
 
 
 def _circulating(measure: Measure, train: Train, analysis: Any) -> Expr:
+    """`circulating_power`: the most power one mesh carries over the input power, in the
+    ground frame or relative to its carrier (P_max/P_in, P_roll/P_in, seed §1.17.3), as the
+    `circulating-power` note gives it; the largest over the blocks (and states) with a
+    power flow, or of the one `block = K`, `state = S` chooses."""
     flows = list(getattr(analysis, "circulating_power", None) or [])
     if not flows:
         from gearlang.analysis.power import circulating_power
@@ -165,7 +169,15 @@ def _circulating(measure: Measure, train: Train, analysis: Any) -> Expr:
     if not flows:
         raise Unavailable("no circulating power: the train needs a moving carrier and an "
                           "`analyze` block with one input and one output")
-    return flows[0].circulating_ratio
+    block, state = measure.option("block"), measure.option("state")
+    chosen = [f for f in flows if (block is None or f.block == block)
+              and (state is None or f.state == str(state))]
+    if not chosen:
+        where = " ".join(x for x in (f"block {block}" if block is not None else "",
+                                      f"state `{state}`" if state is not None else "") if x)
+        raise Unavailable(f"no power flow for {where}: the blocks with one are "
+                          + ", ".join(sorted({str(f.block) for f in flows})), "error")
+    return sympy.Max(*(f.worst_ratio for f in chosen))
 
 
 def _teeth(measure: Measure, train: Train, analysis: Any) -> Expr:

@@ -22,7 +22,7 @@ planets N_p = (N_r - N_s)/2 of each ring, (N_s + N_r1)/(N_r2 - N_r1).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Iterable, Mapping, Sequence
 
 import sympy
@@ -140,6 +140,16 @@ class PowerFlow:
     """Eq. 1.32's P_c = (N_s + N_p1)/(N_p2 - N_p1) in the seed's setting (Fig. 1.40), else None."""
     fergusson_teeth: tuple[str, str, str] | None = None
     """(sun, ring 1 held, ring 2 driven): the gears Eq. 1.32 was evaluated with."""
+    block: int = 0
+    """The `analyze` block (1-based) this flow answers; 0 when not from a block."""
+    state: str | None = None
+    """The state of the block engaged, if any."""
+
+    @property
+    def worst_ratio(self) -> Expr:
+        """max(P_max/P_in, P_roll/P_in): what the `circulating-power` note reports and the
+        `circulating_power` measure reads (the most power one mesh carries, either frame)."""
+        return sympy.Max(self.circulating_ratio, self.rolling_ratio)
 
     def to_json(self) -> dict[str, object]:
         def fmt(x: Expr) -> object:
@@ -346,10 +356,11 @@ def circulating_power(train: Train, analysis: Any = None) -> tuple[list[PowerFlo
         return [], []
     flows: list[PowerFlow] = []
     diagnostics: list[Diagnostic] = []
-    for block in train.analyses:
+    for index, block in enumerate(train.analyses, 1):
         states: Sequence[str | None] = train.states_of(block) or [None]
         for state in states:
             flow, why = _flow(train, block, state)
+            flow = replace(flow, block=index, state=state) if flow is not None else None
             if flow is None:
                 # said, not silently left out: free teeth always, the rest when `tables` asks
                 if why is not None and (FREE_TEETH in why or "power" in block.tables):
