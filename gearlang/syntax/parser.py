@@ -271,6 +271,10 @@ _SYNONYMS: dict[str, tuple[str, str]] = {
         "carrier", "a planet carrier (arm) is a `carrier`: write `carrier arm`")),
     **dict.fromkeys(("hinge", "pivot", "pin", "bearing", "rotary"), (
         "revolute", "a turning joint is `revolute`: write `revolute a -> frame`")),
+    **dict.fromkeys(("efficiency", "eta"), (
+        "friction", "a train gives its meshes' losses by `friction` (the mean coefficient of the "
+                    "teeth: `friction 0.05`); a mesh's own efficiency is its attribute: "
+                    "`mesh a -- b (efficiency = 0.98)`")),
     **dict.fromkeys(("slider", "slide", "linear"), (
         "prismatic", "a sliding joint is `prismatic`: write `prismatic r -> frame`")),
 }
@@ -286,6 +290,9 @@ def _synonym(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | None:
     if not keyword or keyword.upper() not in (getattr(exc, "accepts", None) or exc.expected or ()):
         return None
     span = source.span(token.start_pos or 0, token.end_pos or 0)
+    if keyword == "friction":   # not another word for it: a mesh's attribute, or the train's friction
+        return error("unknown-keyword", f"`{token}` is not a train setting", span,
+                     label="an attribute of a mesh", help=help_text)
     return error("unknown-keyword", f"`{token}` is not a keyword; here the language says `{keyword}`", span,
                  label=f"write `{keyword}`", help=help_text)
 
@@ -343,6 +350,8 @@ def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
     if misspelt is not None:
         return misspelt
     code = None if isinstance(exc, UnexpectedCharacters) else _match_known_bad(exc)
+    if code == "unit-needs-no-space" and not _after_bare_number(source, exc):
+        code = None   # `module 2mm` then a word on the next line: not a spaced unit
     pos = getattr(exc, "pos_in_stream", None)
     if isinstance(exc, UnexpectedToken):
         token = exc.token
@@ -383,6 +392,15 @@ def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
     more = "" if len(expected) <= 8 else f" (and {len(expected) - 8} more)"
     return error("syntax-error", f"unexpected {found}", span, label="unexpected here",
                  help=f"expected one of: {shown}{more}" if shown else None)
+
+
+def _after_bare_number(source: SourceFile, exc: UnexpectedInput) -> bool:
+    """Whether the offending word follows a number without a unit on its own line (`2 mm`)."""
+    token = getattr(exc, "token", None)
+    if token is None or token.start_pos is None:
+        return False
+    line = source.text[:token.start_pos].rsplit("\n", 1)[-1].rstrip(" \t")
+    return line[-1:].isdigit() or line.endswith(".")
 
 
 def _unclosed_literal(text: str) -> tuple[int, str] | None:
