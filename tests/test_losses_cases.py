@@ -91,7 +91,10 @@ def test_a_drive_that_puts_no_power_in_has_no_efficiency() -> None:
     (setting,) = result.trains[0].efficiency
     assert setting.efficiency is None and setting.self_locking is False
     assert setting.input_power == -100 * sympy.pi / 30
-    assert setting.notes[-1] == "the drive puts no power in (T w <= 0)"
+    assert setting.notes[-1].startswith("the drive puts no power in (T w <= 0): the power flows from `b` into `a`")
+    # from a's side the mesh's "loss" would be negative (0.02 x -10.47 W = -0.21 W): none is given
+    assert setting.meshes == () and setting.heat is None
+    assert setting.output_speed == sympy.Rational(-1, 2) * setting.input_speed   # 20 drives 40, by hand
 
 
 def test_a_lossy_bevel_mesh_is_outside_the_power_flow() -> None:

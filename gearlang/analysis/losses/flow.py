@@ -63,7 +63,7 @@ def _factors(network: Network, directions: tuple[int, ...],
     return out
 
 
-def _speeds(network: Network, source: str, sink: str, speed: Expr) -> dict[str, Expr] | None:
+def body_speeds(network: Network, source: str, sink: str, speed: Expr) -> dict[str, Expr] | None:
     """Every body's speed with `source` at `speed`, when the output's follows: members left
     free (an unloaded set spinning in a state, a planet idling) take speed 0, which does not
     matter, as no load reaches them (they take no torque, their meshes no tooth load)."""
@@ -90,7 +90,7 @@ def solve(network: Network, source: str, sink: str, speed: Expr, torque: Expr,
         return f"the {'input' if source == network.ground else 'output'} is held in this setting"
     if source not in variables or sink not in variables:
         return "the input or output is not geared to the meshes"
-    speeds = _speeds(network, source, sink, speed)
+    speeds = body_speeds(network, source, sink, speed)
     if speeds is None:
         return "the output does not follow from the input with those members held"  # train.NOT_FOLLOWING
     rolling = tuple(sympy.cancel(row.teeth_a * (network.speed(speeds, row.a)

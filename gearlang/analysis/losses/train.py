@@ -13,7 +13,7 @@ from typing import Any, Sequence
 import sympy
 
 from gearlang.analysis.losses.factors import MeshEfficiency, has_losses, mesh_efficiencies
-from gearlang.analysis.losses.flow import Solved, solve
+from gearlang.analysis.losses.flow import Solved, body_speeds, solve
 from gearlang.analysis.losses.network import Network
 from gearlang.analysis.losses.results import Efficiency, MeshLoss
 from gearlang.diagnostics import Diagnostic, note, warning
@@ -92,10 +92,15 @@ def efficiency(train: Train, block: Analysis, index: int, etas: dict[str, MeshEf
                           speed, torque, sympy.cancel(speed * torque), speed, -torque, -torque,
                           sympy.cancel(speed * torque), ONE, sympy.Integer(0),
                           notes=("the input turns the output directly: no mesh loses power",))
+    power_in = sympy.cancel(speed * torque)
+    if float(power_in) <= 0 and source in network.variables and sink in network.variables:
+        # the load drives: mesh losses from this side would come out negative
+        speeds = body_speeds(network, source, sink, speed)
+        return _no_power_in(train, index, source_name, sink_name, held, state, mode, speed,
+                            torque, power_in, None if speeds is None else network.speed(speeds, sink))
     solved = solve(network, source, sink, speed, torque, {k: v.both_ways() for k, v in etas.items()})
     if isinstance(solved, str):
         return solved
-    power_in = sympy.cancel(speed * torque)
     w_out = network.speed(solved.speeds, sink)
     ideal = None if w_out == 0 else sympy.cancel(-power_in / w_out)
     meshes = tuple(_mesh_loss(network, solved, i, etas) for i in range(len(network.meshes)))
@@ -104,9 +109,6 @@ def efficiency(train: Train, block: Analysis, index: int, etas: dict[str, MeshEf
                 state=state, mode=mode, per_unit=per_unit, input_speed=speed,
                 input_torque=torque, input_power=power_in, output_speed=w_out,
                 ideal_output_torque=ideal, meshes=meshes)
-    if float(power_in) <= 0:
-        return Efficiency(output_torque=None, output_power=None, efficiency=None, heat=None,
-                          notes=notes + ("the drive puts no power in (T w <= 0)",), **base)
     power_out = sympy.cancel(-solved.output_torque * w_out)
     eta = sympy.cancel(power_out / power_in)
     if not solved.settled or float(eta) <= 0:
@@ -114,6 +116,21 @@ def efficiency(train: Train, block: Analysis, index: int, etas: dict[str, MeshEf
                           self_locking=True, notes=notes + (_why_locked(solved, eta),), **base)
     return Efficiency(output_torque=solved.output_torque, output_power=power_out,
                       efficiency=eta, heat=sympy.cancel(power_in - power_out), notes=notes, **base)
+
+
+def _no_power_in(train: Train, index: int, source: str, sink: str,
+                 held: tuple[str, ...], state: str | None, mode: bool, speed: Expr, torque: Expr,
+                 power_in: Expr, w_out: Expr | None) -> Efficiency:
+    """A drive whose torque opposes its speed (T w <= 0): the load drives the train, so the
+    power flows from the output into the input and the losses belong to that flow, which
+    this setting does not ask for. No mesh losses are given: from this side they would
+    come out negative."""
+    ideal = None if not w_out else sympy.cancel(-power_in / w_out)
+    return Efficiency(train.name, index, source, sink, held, state, mode, False, speed, torque,
+                      power_in, w_out, ideal, None, None, None, None, notes=(
+                          f"the drive puts no power in (T w <= 0): the power flows from `{sink}` "
+                          f"into `{source}`; for the losses that way, make `{sink}` the input and "
+                          f"drive it",))
 
 
 def _mesh_loss(network: Network, solved: Solved, i: int,
