@@ -133,3 +133,29 @@ def test_a_pair_without_a_module_is_asked_for_one() -> None:
     (d,) = [d for d in analyze(text).diagnostics if d.code == "friction-needs-geometry"]
     assert located(d)[:3] == ("friction-needs-geometry", "warning", MESH_LINE - 1)
     assert "no path of contact" in d.message and "`module 2mm`" in d.help
+
+
+BEVEL_THEN_SPUR = """
+train t {
+    module 2mm
+    ground frame
+    body shaft_x { gear x (teeth = 20) }
+    body shaft_y { gear y1 (teeth = 40); gear y2 (teeth = 20) }
+    body shaft_z { gear z (teeth = 40) }
+    revolute shaft_x, shaft_y, shaft_z -> frame
+    mesh x -- y1 (kind = bevel, shaft_angle = 90deg)
+    mesh y2 -- z (efficiency = 0.98)
+    analyze { input shaft_x  output shaft_z }
+}
+"""
+
+
+def test_a_lossless_bevel_stage_is_named_as_what_stops_the_efficiency() -> None:
+    # the ratio is there (20/40 twice: 1/4 in size), but the power flow models no bevel
+    # mesh, so it cannot carry the power from x to z; it said "the input or output is not
+    # geared to the meshes", which a geared train is
+    result = analyze(BEVEL_THEN_SPUR)
+    (d,) = [d for d in result.diagnostics if d.code == "no-efficiency"]
+    assert "the power passes `x--y1`, whose kind is not in the power flow yet" in d.message
+    assert "not bevel" in (d.help or "")
+    assert abs(result.trains[0].ratios[0].g_symbolic) == sympy.Rational(1, 4)

@@ -80,6 +80,11 @@ def efficiency(train: Train, block: Analysis, index: int, etas: dict[str, MeshEf
     lossy = [m for m in network.skipped if m in etas and etas[m].source != "ideal"]
     if lossy:
         return f"`{lossy[0]}` has losses but its kind is not in the power flow yet"
+    cut_off = [network.find(n, train) not in network.variables for n in (source_name, sink_name)]
+    if network.skipped and any(cut_off):   # the power passes a mesh the flow does not model
+        names = ", ".join(f"`{m}`" for m in network.skipped)
+        return (f"the power passes {names if len(network.skipped) == 1 else 'one of ' + names}, "
+                "whose kind is not in the power flow yet")
     drive = next((d for d in block.drives if d.body == source_name), None)
     per_unit = drive is None or drive.speed is None or drive.torque is None
     speed = ONE if per_unit else train.bind(drive.speed)   # type: ignore[union-attr]
