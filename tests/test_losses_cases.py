@@ -159,3 +159,41 @@ def test_a_lossless_bevel_stage_is_named_as_what_stops_the_efficiency() -> None:
     assert "the power passes `x--y1`, whose kind is not in the power flow yet" in d.message
     assert "not bevel" in (d.help or "")
     assert abs(result.trains[0].ratios[0].g_symbolic) == sympy.Rational(1, 4)
+
+
+def test_a_block_asking_for_efficiency_without_a_setting_says_how_to_name_one() -> None:
+    spec = PAIR.format(params="", attr="efficiency = 0.9", drive="")
+    asked = spec.replace("analyze { input a  output b  }", "analyze { input a  tables efficiency }")
+    assert asked != spec
+    result = analyze(asked)
+    (d,) = [d for d in result.diagnostics if d.code == "no-efficiency"]
+    assert d.message.startswith("block 1 asks for the efficiency table, but an efficiency is of one input")
+    suggested = d.help.split("`")[1]
+    assert suggested == "analyze { input a  output b  tables efficiency }"
+    # the help's block, pasted in, gives the efficiency: one mesh at 0.9
+    fixed = analyze(spec.replace("analyze { input a  output b  }", suggested))
+    assert [e.efficiency for e in fixed.trains[0].efficiency] == [sympy.Rational(9, 10)]
+    assert not [d for d in fixed.diagnostics if d.code == "no-efficiency"]
+
+
+CLUTCHED = """
+train t {
+    ground frame
+    shaft  input, output
+    gear a (teeth = 20)
+    gear b (teeth = 40)
+    revolute a, b, input, output -> frame
+    mesh a -- b (efficiency = 0.98)
+    clutch K : input -- a
+    clutch L : output -- b
+    states { neutral :   drive : K, L }
+    analyze { input input  output output  states neutral, drive }
+}
+"""
+
+
+def test_a_neutral_state_gets_no_efficiency_note_and_the_driving_state_its_one_mesh() -> None:
+    result = analyze(CLUTCHED)
+    assert [d.code for d in result.diagnostics if d.code == "no-efficiency"] == []
+    (drive,) = result.trains[0].efficiency
+    assert drive.state == "drive" and drive.efficiency == sympy.Rational(49, 50)   # the one mesh

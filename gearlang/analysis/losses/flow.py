@@ -81,6 +81,9 @@ def body_speeds(network: Network, source: str, sink: str, speed: Expr) -> dict[s
     return {v: sympy.cancel(as_expr(x).subs({f: 0 for f in free})) for v, x in by_body.items()}
 
 
+NOT_GEARED = "the input or output is not geared to the meshes"
+
+
 def solve(network: Network, source: str, sink: str, speed: Expr, torque: Expr,
           etas: Mapping[str, tuple[Expr, Expr]]) -> Solved | str:
     """The train driven at `source` (speed, torque), loaded at `sink`; or why it cannot be
@@ -89,7 +92,7 @@ def solve(network: Network, source: str, sink: str, speed: Expr, torque: Expr,
     if network.ground in (source, sink):
         return f"the {'input' if source == network.ground else 'output'} is held in this setting"
     if source not in variables or sink not in variables:
-        return "the input or output is not geared to the meshes"
+        return NOT_GEARED
     speeds = body_speeds(network, source, sink, speed)
     if speeds is None:
         return "the output does not follow from the input with those members held"  # train.NOT_FOLLOWING

@@ -13,7 +13,7 @@ from typing import Any, Sequence
 import sympy
 
 from gearlang.analysis.losses.factors import MeshEfficiency, has_losses, mesh_efficiencies
-from gearlang.analysis.losses.flow import Solved, body_speeds, solve
+from gearlang.analysis.losses.flow import NOT_GEARED, Solved, body_speeds, solve
 from gearlang.analysis.losses.network import Network
 from gearlang.analysis.losses.results import Efficiency, MeshLoss
 from gearlang.diagnostics import Diagnostic, note, warning
@@ -40,10 +40,15 @@ def analyze_losses(train: Train, analysis: Any = None) -> tuple[list[Efficiency]
     mobility = getattr(getattr(analysis, "mobility", None), "effective", None)
     out: list[Efficiency] = []
     for index, block in enumerate(train.analyses, 1):
-        for setting in _settings(train, block, mobility):
+        settings = _settings(train, block, mobility)
+        if not settings and "efficiency" in block.tables:
+            diagnostics.append(_unasked(train, block, index))
+        for setting in settings:
             result = efficiency(train, block, index, etas, *setting)
             if isinstance(result, str):
-                if result != NOT_FOLLOWING:   # the kinematics already says so (its own code)
+                # the kinematics already says so (its own code); a state that ungears the
+                # input (a neutral) is free by design, and the states' table shows it
+                if result != NOT_FOLLOWING and not (result == NOT_GEARED and setting[3] is not None):
                     diagnostics.append(_skipped(setting, result, block))
                 continue
             out.append(result)
@@ -163,9 +168,21 @@ def _why_locked(solved: Solved, eta: Expr) -> str:
             "this input")
 
 
+def _unasked(train: Train, block: Analysis, index: int) -> Diagnostic:
+    """A block that asks for the efficiency table but names no setting it could be of."""
+    members = list(dict.fromkeys([*block.inputs, *block.outputs]))
+    members += [b for b in train.bodies if b not in members and b != train.ground]
+    a, b = (members + ["a", "b"])[:2]
+    return note("no-efficiency", f"block {index} asks for the efficiency table, but an efficiency "
+                "is of one input and one output (or of a 2-dof block's three members, each held "
+                "in turn)", block.span,
+                help=f"name them, e.g. `analyze {{ input {a}  output {b}  tables efficiency }}`")
+
+
 def _skipped(setting: tuple, why: str, block: Analysis) -> Diagnostic:  # type: ignore[type-arg]
-    source, sink, held = setting[0], setting[1], setting[2]
+    source, sink, held, state = setting[0], setting[1], setting[2], setting[3]
     held_text = f" with {', '.join(f'`{h}`' for h in held)} held" if held else ""
+    held_text += f" in state `{state}`" if state is not None else ""
     return note("no-efficiency", f"no efficiency for `{source}` -> `{sink}`{held_text}: {why}",
                 block.span, help=_remedy(why))
 
