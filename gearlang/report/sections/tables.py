@@ -233,7 +233,10 @@ def drives_section(ta: TrainAnalysis) -> Section:
     if not ta.motions:
         return section
     section.prose("The `drive` conditions propagated to every body; positive power flows "
-                  "into the train at that member.")
+                  "into the train at that member." + (
+                      " These are the lossless (ideal) figures, as `require torque(B)` and "
+                      "`power(B)` read them; the Efficiency section gives the loads with the "
+                      "mesh losses." if ta.efficiency else ""))
     racks = {name for name, body in ta.train.bodies.items() if body.kind is BodyKind.RACK}
     cases: dict[tuple, list] = {}
     for m in ta.motions:
