@@ -306,3 +306,29 @@ def test_a_trains_states_engage_an_instances_shift_elements():
     (state,) = [s for s in result.train().states if s.name == "both_low"]
     assert state.engaged == ("g1.B", "g2.B") and state.ratio.g == sympy.Rational(5, 68)
     assert [r.satisfied for r in result.train().requirements][-1] is True
+
+
+def test_a_locking_state_seen_by_two_blocks_is_one_error() -> None:
+    # the brake B holds c, which meshes a, clutched to the input by K: with K, L and B
+    # engaged nothing can turn; both blocks ask in that state (the first lists no states and
+    # holds nothing: every state), and it is one finding
+    spec = """
+train t {
+    ground frame
+    shaft  input, output
+    gear a (teeth = 20)
+    gear b (teeth = 40)
+    gear c (teeth = 30)
+    revolute a, b, c, input, output -> frame
+    mesh a -- b
+    mesh a -- c
+    clutch K : input -- a
+    clutch L : output -- b
+    brake  B : c
+    states { drive : K, L   locked : K, L, B }
+    analyze { input a  outputs b, c }
+    analyze { input input  output output  states drive, locked }
+}
+"""
+    locks = [d for d in analyze(spec).diagnostics if d.code == "state-locks-train"]
+    assert len(locks) == 1 and "`locked`" in locks[0].message

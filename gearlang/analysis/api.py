@@ -203,7 +203,18 @@ def analyze_train(train: Train, budget: TrainBudget | None = None, report: bool 
                         + " are numeric, with every parameter's value substituted")
     if own:
         ta.diagnostics.extend(budget.diagnostics(train.name, train.span))
+    ta.diagnostics[:] = _once(ta.diagnostics)
     return ta
+
+
+def _once(diagnostics: list[dg.Diagnostic]) -> list[dg.Diagnostic]:
+    """Each finding once: a state that locks the train is found by every block that asks
+    in it, and is one error."""
+    out: list[dg.Diagnostic] = []
+    for d in diagnostics:
+        if d not in out:
+            out.append(d)
+    return out
 
 
 def _equations(train: Train) -> tuple[MechanismGraph, Closure, Closure]:

@@ -162,9 +162,9 @@ def _mesh_loss(network: Network, solved: Solved, i: int,
 def _why_locked(solved: Solved, eta: Expr) -> str:
     if not solved.settled:
         return ("no direction of the rolling powers is consistent with the loads it gives: "
-                "the friction locks the train from this input")
+                "the mesh losses lock the train from this input")
     return (f"with the rolling powers' consistent directions the output would take "
-            f"eta = {float(eta):.4g} of the input power: the friction locks the train from "
+            f"eta = {float(eta):.4g} of the input power: the mesh losses lock the train from "
             "this input")
 
 
@@ -204,7 +204,7 @@ def _locked(result: Efficiency, block: Analysis) -> Diagnostic:
     held = f" with {', '.join(f'`{h}`' for h in result.held)} held" if result.held else ""
     where = f" in state `{result.state}`" if result.state else ""
     return warning("self-locking", f"`{result.input}` cannot drive `{result.output}`{held}{where}: "
-                "the mesh friction locks the train", block.span,
+                "the mesh losses lock the train", block.span,
                 notes=result.notes[-1:],
                 help="drive it from the other side, or give the meshes a higher efficiency, "
                      "e.g. `efficiency = 0.99`")
