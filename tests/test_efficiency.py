@@ -170,8 +170,8 @@ def test_fergusson_driven_backwards_locks_below_its_threshold() -> None:
     assert locked.self_locking and locked.efficiency is None
     assert [d.code for d in result.diagnostics if d.code == "self-locking"] == ["self-locking"]
     (warned,) = [d for d in result.diagnostics if d.code == "self-locking"]
-    assert warned.message == ("`ring2` cannot drive `sun` with `ring1` held: the mesh friction "
-                              "locks the train")
+    assert warned.message == ("`ring2` cannot drive `sun` with `ring1` held: the mesh losses "
+                              "lock the train")
 
 
 def test_friction_gives_eta_from_the_tooth_loss_factor() -> None:
