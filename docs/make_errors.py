@@ -21,7 +21,7 @@ read the same fields from `--format json` (`docs/json.md`). Codes never change m
 new ones are added.
 
 Exit status: 0 when a file compiled (warnings allowed), 1 when it has errors, 2 for a usage
-error of the command itself. `gearlang check` reports every diagnostic `gearlang analyze`
+error of the command itself, 3 for a bug in gearlang (`internal-error`). `gearlang check` reports every diagnostic `gearlang analyze`
 would; `gearlang check --deny warnings` exits 1 on warnings too (for CI).
 
 - [Front end](#front-end): syntax, names, units, imports, components, tooth data
@@ -94,12 +94,19 @@ HAND_WRITTEN = {
 }
 
 
+def anchor(heading: str) -> str:
+    """The id GitHub (and most Markdown renderers) give a heading: lower case, punctuation
+    dropped, spaces as hyphens."""
+    return re.sub(r"[^\w\- ]", "", heading.lower()).replace(" ", "-")
+
+
 def build() -> str:
     parts = [INTRO]
     rooms = sorted(p for p in (DOCS / "errors").glob("*.md"))
     for room in rooms:
-        title = room.stem.replace("_", " ").capitalize()
-        parts[0] += f"\n- [{title}](#{room.stem}): see below"
+        heading = room.read_text(encoding="utf-8").splitlines()[0].lstrip("# ").strip()
+        title = heading.replace("Diagnostics of ", "")
+        parts[0] += f"\n- [{title[:1].upper() + title[1:]}](#{anchor(heading)})"
     parts.append("\n## Front end\n\nEach section is a golden test case: the snippet is "
                  "`tests/ui/<case>.gear`, the output is exactly what `gearlang check` prints.\n")
     sections = front_end_sections()
@@ -116,6 +123,7 @@ def build() -> str:
     for room in rooms:
         text = room.read_text(encoding="utf-8").strip()
         text = re.sub(r"^# ", "## ", text, count=1, flags=re.M)
+        text = text.replace("](../errors.md#", "](#")   # a room's link to errors.md, merged into it
         parts.append(f'\n<a id="{room.stem}"></a>\n\n' + text + "\n")
     return "\n".join(parts).rstrip() + "\n"
 

@@ -36,8 +36,8 @@ examples:
   gearlang search examples/planetary_search.gear     # designs for `param Ns in 12..60`
   gearlang states examples/simpson_3speed.gear       # every shift combination's ratio
 
-Imports resolve in the importing file's folder, then stdlib/, then each folder of
-GEARLANG_PATH (or -I). Exit status: 0 ok, 1 errors in the input, 2 usage,
+Imports resolve in the importing file's folder, then each -I folder, then each folder
+of GEARLANG_PATH; `import std.x` in stdlib/. Exit status: 0 ok, 1 errors in the input, 2 usage,
 3 a bug in gearlang (reported as internal-error; GEARLANG_DEBUG=1 shows the traceback).
 """
 
