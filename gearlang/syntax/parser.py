@@ -12,6 +12,7 @@ import hashlib
 import os
 import io
 import pickle
+import re
 import sys
 import unicodedata
 from functools import lru_cache
@@ -344,9 +345,54 @@ def _unknown_unit(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | None
                  label="written right after a number", help=help_text)
 
 
+def _statement_after_mesh(source: SourceFile, exc: UnexpectedInput) -> Diagnostic | None:
+    """A misspelt statement keyword on the line after a `mesh`: the parser reads the word as
+    the name of the mesh's transmission function (`g(v) = ...`) and fails at what follows,
+    wanting `(`; the word is the slip (`analyse {`, `gaer c (...)`, `fixed a -> frame`)."""
+    if not isinstance(exc, UnexpectedToken) or set(exc.accepts or ()) != {"LPAR"} \
+            or exc.token.start_pos is None:
+        return None
+    line = source.text[:exc.token.start_pos].rsplit("\n", 1)[-1]
+    found = re.fullmatch(r"(\s*)([A-Za-z_][A-Za-z0-9_]*)\s*", line)   # one word, first on its line
+    if found is None:
+        return None
+    word = found.group(2)
+    start = exc.token.start_pos - len(line) + len(found.group(1))
+    span = source.span(start, start + len(word))
+    keyword, help_text = _SYNONYMS.get(str(word), ("", ""))
+    if keyword:
+        return error("unknown-keyword", f"`{word}` is not a keyword; here the language says `{keyword}`",
+                     span, label=f"write `{keyword}`", help=help_text)
+    hint = did_you_mean(str(word), list(_statement_keywords()))
+    if hint is None:
+        return None
+    return error("unknown-keyword", f"`{word}` is not a keyword", span,
+                 label="a keyword is expected here", help=hint)
+
+
+@lru_cache(maxsize=1)
+def _statement_keywords() -> tuple[str, ...]:
+    """The keywords a train's statement may start with (those the parser accepts there)."""
+    try:
+        parser().parse("train t {\n    ground frame\n    12")   # a number: no statement starts so
+    except UnexpectedInput as exc:
+        accepts = getattr(exc, "accepts", None) or getattr(exc, "allowed", None) or ()
+    else:   # pragma: no cover - the probe never parses
+        accepts = ()
+    out = []
+    for name in accepts:
+        try:
+            pattern = parser().get_terminal(name).pattern
+        except KeyError:
+            continue
+        if pattern.type == "str" and pattern.value.isidentifier():
+            out.append(pattern.value)
+    return tuple(sorted(out))
+
+
 def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
     misspelt = (_synonym(source, exc) or _percent(source, exc) or _unknown_unit(source, exc)
-                or _misspelt_keyword(source, exc))
+                or _misspelt_keyword(source, exc) or _statement_after_mesh(source, exc))
     if misspelt is not None:
         return misspelt
     code = None if isinstance(exc, UnexpectedCharacters) else _match_known_bad(exc)
