@@ -150,7 +150,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--kind", action="append", choices=("pairs", "lever", "ladder", "ratios", "graph", "all"),
                    help="figures to draw (repeatable): pairs (default), lever, ladder, ratios, graph, all")
 
-    p = sub.add_parser("cad", help="build the solids; export STEP, STL or glTF",
+    p = sub.add_parser("cad", help="build the solids; export STEP, STL, glTF, DXF or SVG",
                        description="True involute solids, placed and phased in mesh. The "
                                    "output's suffix picks the format (.step, .stl, .gltf/.glb; .dxf/.svg: the gears' "
                                    "mid-plane outlines); "
@@ -165,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "when it fails, -o is not written")
     p.add_argument("--keep", action="store_true",
                    help="with --check: write -o even when the check fails")
-    p.add_argument("--train", metavar="NAME", help="only this train of the file")
+    p.add_argument("--train", metavar="NAME", help="the train to build (default: the file's first)")
     p.add_argument("--state", metavar="NAME",
                    help="pose a multi-speed train in this state (default: its first)")
 
@@ -176,7 +176,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the script to write; a folder: FOLDER/<train>.py; `-`: stdout")
     p.add_argument("--at", metavar="ANGLE", default="0deg",
                    help="the script's ANGLE: pose the train at this input angle, e.g. 15deg")
-    p.add_argument("--train", metavar="NAME", help="only this train of the file")
+    p.add_argument("--train", metavar="NAME", help="the train to write (default: the file's first)")
     p.add_argument("--state", metavar="NAME",
                    help="pose a multi-speed train in this state (default: its first)")
 

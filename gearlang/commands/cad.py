@@ -58,6 +58,10 @@ def _load(args: argparse.Namespace, progress: Callable[[str], None] = lambda mes
         sys.stderr.write(f"gearlang: error: {args.file} declares no `train`; there is nothing to "
                          f"build (its components are built where a train instantiates them)\n")
         return None, None, EXIT_USAGE
+    if args.train is None and len(model.trains) > 1:   # one train a build: say which, and how to get the others
+        others = ", ".join(f"`--train {t.name}`" for t in model.trains[1:])
+        sys.stderr.write(f"gearlang: note: {args.file} has {len(model.trains)} trains; this is "
+                         f"`{model.trains[0].name}`, the first ({others} for the others)\n")
     try:
         train = model.train(args.train)
     except KeyError:
