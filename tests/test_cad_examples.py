@@ -6,6 +6,8 @@ The OCCT mesh check of every example is `python benchmarks/cad_examples.py` (min
 
 from __future__ import annotations
 
+import json
+
 from pathlib import Path
 
 import pytest
@@ -83,6 +85,12 @@ def test_meshes_export(tmp_path, suffix):
     out = tmp_path / ("planetary" + suffix)
     assert cli.main(["cad", str(EXAMPLES / "seed" / "planetary.gear"), "-o", str(out)]) == 0
     assert out.stat().st_size > 1000
+    if suffix == ".gltf":   # its buffer: named after it, referenced so, and nothing else left
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["planetary.bin", "planetary.gltf"]
+        uris = [b["uri"] for b in json.loads(out.read_text())["buffers"]]
+        assert uris == ["planetary.bin"]
+        assert cli.main(["cad", str(EXAMPLES / "seed" / "planetary.gear"), "-o", str(out)]) == 0
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["planetary.bin", "planetary.gltf"]
 
 
 @pytest.mark.parametrize("state, ratio", [("first", 12 / 29), ("second", 12 / 17), ("third", 1.0),

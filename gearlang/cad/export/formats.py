@@ -11,6 +11,8 @@ build123d.
 
 from __future__ import annotations
 
+import os
+import tempfile
 from pathlib import Path
 
 from gearlang.atomic import write_with
@@ -46,10 +48,25 @@ def export(parts: list[Part], name: str, path: str | Path, layout=None, angle: f
             raise ValueError(f"a {kind} outline is drawn from the layout: pass `layout`")
         write_with(path, lambda temporary: write_outlines(layout, angle, name, temporary, kind))
         return kind
+    if path.suffix.lower() == ".gltf":
+        _text_gltf(parts, name, path)
+        return kind
     # written beside the target and renamed over it once whole (gearlang.atomic): an
     # interrupted or failed export leaves the old file as it was
     write_with(path, lambda temporary: _export_to(parts, name, temporary, kind))
     return kind
+
+
+def _text_gltf(parts: list[Part], name: str, path: Path) -> None:
+    """A text glTF names its buffer after itself (`x.gltf` -> `x.bin`), so it is written
+    under its own name in a private folder beside the target, then the buffer and the
+    .gltf (last) are renamed into place: no temporary name is left inside the file."""
+    from build123d import export_gltf
+    with tempfile.TemporaryDirectory(prefix=f".{path.name}.", dir=path.parent) as folder:
+        staged = Path(folder) / path.name
+        export_gltf(to_compound(parts, name), str(staged), binary=False)
+        for written in sorted(Path(folder).iterdir(), key=lambda f: f == staged):
+            os.replace(written, path.parent / written.name)
 
 
 def write_outlines(layout, angle: float, name: str, path: str | Path, kind: str) -> list[str]:
