@@ -222,3 +222,30 @@ def test_crowded_pinions_are_refused():
     found = [d for d in layout_diagnostics(layout) if d.code == "planet-clearance"]
     assert found and "10.1 deg" in found[0].message
     assert not [d for d in layout_diagnostics(_layout(n=4)) if d.code == "planet-clearance"]
+
+
+def test_the_flat_heel_s_radius_is_told_beside_the_back_cone_tip() -> None:
+    """17 and 31 teeth, module 3, shafts at 70 deg, by hand: tan(delta_1) = sin 70 /
+    (31/17 + cos 70); the tip on the back cone r_a = r + m cos(delta) (the report's), at a
+    height m sin(delta) above the heel's pitch circle; projected from the apex H = r/tan(delta)
+    onto the flat heel it lands at r_a H / (H - m sin(delta)): 28.84 mm against 28.25 mm."""
+    from gearlang.frontend import compile_text
+    model = compile_text("""train bv {
+    module 3mm
+    face_width 12mm
+    ground frame
+    gear a (teeth = 17)
+    gear b (teeth = 31)
+    revolute a, b -> frame
+    mesh a -- b (kind = bevel, shaft_angle = 70deg)
+}
+""").model
+    notes = [n for n in prepare(model, model.trains[0]).notes if n.startswith("bevel `a`")]
+    delta = math.atan2(math.sin(math.radians(70)), 31 / 17 + math.cos(math.radians(70)))
+    r, m = 25.5, 3.0
+    back = r + m * math.cos(delta)
+    apex = r / math.tan(delta)
+    flat = back * apex / (apex - m * math.sin(delta))
+    assert round(back, 4) == 28.2521 and round(flat, 2) == 28.84
+    assert notes == [f"bevel `a`: its heel is cut flat, so the blank's largest radius is {flat:.4g} mm; "
+                     f"the report's r_a = {back:.6g} mm is the tip on the back cone"]

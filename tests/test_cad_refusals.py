@@ -273,3 +273,61 @@ def test_a_herringbone_meshing_a_single_helix_is_refused(tmp_path, capsys, monke
     err = capsys.readouterr().err
     assert "error[herringbone-single-helix]" in err and "hb.gear:" in err
     assert not built and not (tmp_path / "hb.step").exists()
+
+
+POINTED = """train pt {
+    module 2mm
+    face_width 10mm
+    ground frame
+    gear a (teeth = 10, profile_shift = 1.0)
+    gear b (teeth = 30)
+    revolute a, b -> frame
+    mesh a -- b
+}
+"""
+
+
+def test_a_pair_the_analysis_refuses_is_not_built(tmp_path, monkeypatch, capsys):
+    """10 teeth at x = 1.0 with 30 at x = 0, module 2, by hand (ISO 21771): the shift sum
+    sets inv(alpha_w) = 2 (x1 + x2) tan(alpha)/(z1 + z2) + inv(alpha), the working distance
+    a_w = a cos(alpha)/cos(alpha_w) from a = 40 mm, the tips shortened by k = x1 + x2 -
+    (a_w - a)/m; the pinion's tip r_a = m (z/2 + 1 + x - k), and its tooth thickness there
+    s_a = d_a (pi/(2z) + 2x tan(alpha)/z + inv(alpha) - inv(alpha_a)) is negative: a pointed
+    tooth, which `check` refuses (tooth-tip-fault). cad built and wrote it, exit 0."""
+    alpha, m, z1, z2, x1 = math.radians(20), 2.0, 10, 30, 1.0
+    inv = lambda t: math.tan(t) - t   # noqa: E731
+    target = 2 * x1 * math.tan(alpha) / (z1 + z2) + inv(alpha)
+    lo, hi = alpha, math.radians(45)
+    for _ in range(80):   # inv is increasing: bisection for alpha_w
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if inv(mid) < target else (lo, mid)
+    a = m * (z1 + z2) / 2
+    a_w = a * math.cos(alpha) / math.cos(lo)
+    k = x1 - (a_w - a) / m
+    r_a = m * (z1 / 2 + 1 + x1 - k)
+    alpha_a = math.acos(m * z1 / 2 * math.cos(alpha) / r_a)
+    s_a = 2 * r_a * (math.pi / (2 * z1) + 2 * x1 * math.tan(alpha) / z1 + inv(alpha) - inv(alpha_a))
+    assert 0.1 < k < 0.15 and s_a < 0   # k = 0.126, s_a = -0.13 mm: as the analysis says
+    import gearlang.cad.solids.assembly as assembly
+    built = []
+    monkeypatch.setattr(assembly, "build_parts", lambda *a, **k: built.append(1) or [])
+    spec = tmp_path / "pt.gear"
+    spec.write_text(POINTED, encoding="utf-8")
+    assert cli.main(["cad", str(spec), "-o", str(tmp_path / "pt.step")]) == 1
+    assert not built and not (tmp_path / "pt.step").exists()
+    assert "error[tooth-tip-fault]" in capsys.readouterr().err
+    assert cli.main(["codegen", str(spec), "-o", str(tmp_path / "pt.py")]) == 1
+    assert not (tmp_path / "pt.py").exists()
+
+
+def test_a_ring_whose_tips_the_cad_raises_says_so() -> None:
+    """The seed planetary's ring tips reach into the planets' fillets (the analysis warns
+    tip-interference); the CAD room raises them clear, and the layout names the new radius
+    beside the report's r_a = m (z/2 - 1) = 1 mm x (72 - 2) = 70 mm."""
+    from gearlang.frontend import compile_file
+    model = compile_file(Path(__file__).resolve().parents[1] / "examples" / "seed" / "planetary.gear").model
+    layout = prepare(model, model.trains[0])
+    (note,) = [n for n in layout.notes if n.startswith("ring `annulus`")]
+    raised = layout.specs["annulus"].tip_radius_min
+    assert 70 < raised < 70.5
+    assert f"r = {raised:.4g} mm" in note and "r_a = 70 mm" in note and "`planet`" in note

@@ -52,6 +52,24 @@ def bevel_cones(train: Train, specs: dict[str, GearSpec]) -> dict[str, float]:
     return out
 
 
+def heel_notes(specs: dict[str, GearSpec], cones: dict[str, float]) -> list[str]:
+    """Where a bevel blank's largest radius differs from the report's r_a: the heel is the
+    back-cone section projected from the apex onto a plane (gearlang.cad.solids.bevel), so
+    its tip, r + h_a cos(delta) on the back cone at height h_a sin(delta), lands at that
+    radius times H / (H - h_a sin(delta)), H = r / tan(delta) the apex height."""
+    notes = []
+    for name, delta in sorted(cones.items()):
+        spec = specs[name]
+        r, h = spec.pitch_radius, spec.tip_radius - spec.pitch_radius
+        back = r + h * math.cos(delta)
+        apex = r / math.tan(delta)
+        flat = back * apex / (apex - h * math.sin(delta))
+        if abs(flat - back) > 1e-3 * spec.module:
+            notes.append(f"bevel `{name}`: its heel is cut flat, so the blank's largest radius is "
+                         f"{flat:.4g} mm; the report's r_a = {back:.6g} mm is the tip on the back cone")
+    return notes
+
+
 def bevel_face_widths(train, specs: dict, cones: dict[str, float]) -> dict:
     """Bevel gears without a face width get a third of the cone distance A = r / sin(delta)
     (the usual limit F <= A/3) when the default 10 m is longer; F >= A has no toe."""

@@ -9,7 +9,7 @@ import here.
 from __future__ import annotations
 
 from gearlang.cad.layout.axes import place_axes, place_faces, stack_groups
-from gearlang.cad.layout.bevel import bevel_cones, bevel_face_widths, bevel_ratios
+from gearlang.cad.layout.bevel import bevel_cones, bevel_face_widths, bevel_ratios, heel_notes
 from gearlang.cad.layout.harmonic import strain_waves
 from gearlang.cad.layout.mapping import gear_spec
 from gearlang.cad.layout.noncircular import (equivalent_spec, noncircular_figures, noncircular_gears,
@@ -45,12 +45,14 @@ def build_layout(train: Train, analysis: object = None) -> Layout:
             for gear in (pair.a, pair.b):
                 k = max(specs[gear].tip_shortening, pair.tip_shortening)
                 specs[gear] = specs[gear].with_(tip_shortening=k)
-    ring_tip_relief(specs, pairs)
+    relieved = ring_tip_relief(specs, pairs)
     layout = Layout(train, specs, pairs, _instances(train), None, analysis=analysis,
                     noncircular=noncircular)
+    layout.notes.extend(relieved)
     layout.worms = worms
     layout.cones = bevel_cones(train, specs)
     specs.update(bevel_face_widths(train, specs, layout.cones))
+    layout.notes.extend(heel_notes(specs, layout.cones))
     place_faces(layout)
     place_axes(layout)
     stack_groups(layout)

@@ -85,14 +85,16 @@ def gear_allowances(train: Train, pairs: list[PairFigures], specs: dict[str, Gea
     return out
 
 
-def ring_tip_relief(specs: dict[str, GearSpec], pairs: list[PairFigures]) -> None:
+def ring_tip_relief(specs: dict[str, GearSpec], pairs: list[PairFigures]) -> list[str]:
     """Raise each ring's tip circle so that its tip meets the pinion no lower than the
-    pinion's form circle (where its involute starts above the generated fillet).
+    pinion's form circle (where its involute starts above the generated fillet); returns
+    a note for each ring raised (the solid's tip then differs from the report's r_a).
 
     Internal pair on one line of action: base tangent points T_p, T_r, |T_p T_r| = a sin
     alpha_w. A contact at l_p from T_p is at l_p + a sin alpha_w from T_r, so the ring tip
     must satisfy r_a >= sqrt(r_br^2 + (l_F + a sin alpha_w)^2), l_F = sqrt(r_F^2 - r_bp^2).
     """
+    notes: list[str] = []
     for pair in pairs:
         if pair.kind is not MeshKind.INTERNAL:
             continue
@@ -106,3 +108,7 @@ def ring_tip_relief(specs: dict[str, GearSpec], pairs: list[PairFigures]) -> Non
         need += 0.01 * sr.module   # a small margin beyond the limit
         if need > sr.tip_radius:
             specs[ring] = sr.with_(tip_radius_min=max(sr.tip_radius_min, need))
+            notes.append(f"ring `{ring}`: tip circle at r = {need:.4g} mm, {need - sr.tip_radius:.3g} mm "
+                         f"above the report's r_a = {sr.tip_radius:.6g} mm, so that its tips clear "
+                         f"the fillet of `{pinion}` (the analysis warns tip-interference)")
+    return notes
