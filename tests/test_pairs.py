@@ -1099,18 +1099,25 @@ def test_a_rack_at_a_stated_distance_opens_backlash_and_shortens_the_path() -> N
     assert "center-distance-too-small" in jam and "center-distance-too-small" not in codes
 
 
-def test_a_backlash_the_centre_distance_does_not_open_is_named() -> None:
-    """20/40 teeth, m = 2 mm: at 60.2 mm, 2 E (inv a' - inv 20deg) = 0.1479 mm (by hand),
-    not the 0.1 mm asked for, which used to vanish silently; 60.1359 mm opens 0.09999 mm."""
+def test_a_backlash_beside_a_wider_centre_distance_is_named_with_the_sum() -> None:
+    """20/40 teeth, m = 2 mm: a stated backlash thins the teeth (as cad builds them), and at
+    60.2 mm the centre distance opens 2 E (inv a' - inv 20deg) = 0.1479 mm more (by hand):
+    0.2479 mm in all, not the 0.1 mm asked for. At the zero-backlash 60 mm the teeth's 0.1 mm
+    is all there is: nothing to say (it used to warn there, and on examples/reducer.gear)."""
     pair = ("train t {{\n    module 2mm\n    ground frame\n    gear a (teeth = 20)\n    gear b (teeth = 40)\n"
             "    revolute a, b -> frame\n    mesh a -- b (backlash = {}, center_distance = {})\n}}\n")
     found, codes = _one_pair(pair.format("0.1mm", "60.2mm"))
     assert "backlash-not-met" in codes
     inv = lambda x: math.tan(x) - x
     a_prime = math.acos(60 * math.cos(math.radians(20)) / 60.2)
-    assert math.isclose(found.value("backlash_circumferential") * 1000,
-                        2 * 60.2 * (inv(a_prime) - inv(math.radians(20))), rel_tol=1e-9)
-    _, codes = _one_pair(pair.format("0.1mm", "60.1359mm"))
+    opened = 2 * 60.2 * (inv(a_prime) - inv(math.radians(20)))
+    assert math.isclose(found.value("backlash_circumferential") * 1000, opened, rel_tol=1e-9)
+    from gearlang.analysis.api import analyze
+    result = analyze(pair.format("0.1mm", "60.2mm"))
+    (d,) = [d for d in result.diagnostics if d.code == "backlash-not-met"]
+    assert f"has {0.1 + opened:.4g} mm of backlash, not the 0.1 mm" in d.message
+    assert "a_w = 60 mm" in d.help
+    _, codes = _one_pair(pair.format("0.1mm", "60mm"))
     assert "backlash-not-met" not in codes
 
 

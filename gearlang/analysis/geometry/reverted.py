@@ -180,15 +180,23 @@ def stated_twice(train: Train, pair: PairGeometry) -> Iterable[Diagnostic]:
 
 
 def _backlash_stated(pair: PairGeometry) -> Iterable[Diagnostic]:
+    """A stated backlash is the teeth's: thinned by it (a tooth thickness allowance, as
+    `gearlang cad` builds them) at the centre distance the pair stands at. A centre distance
+    beyond the zero-backlash a_w opens j_t = 2 E (inv a' - inv a_w) more (Eq. 1.13), so the
+    pair then has the sum, not the backlash asked for."""
     stated, opened = pair.mesh.backlash, pair.value("backlash_circumferential")
-    if stated is None or opened is None or not is_num(stated) or math.isclose(opened, num(stated), rel_tol=1e-3):
+    if stated is None or opened is None or not is_num(stated) or opened <= 1e-9 * max(num(stated), 1e-9):
         return
-    move = pair.value("center_distance_for_backlash")
+    zero = pair.value("zero_backlash_center_distance")
+    total = num(stated) + opened
     yield warning("backlash-not-met",
-                  f"`{pair.name}` asks for {num(stated) * 1000:.4g} mm of backlash, but its centre distance "
-                  f"opens {opened * 1000:.4g} mm", pair.mesh.span,
-                  label="the centre distance sets the backlash",
-                  notes=("the backlash follows from the centre distance: j_t = 2 E (inv a' - inv a_w) "
-                         "(Eq. 1.13); a stated backlash only sets the centre distance when none is given",),
-                  help=(f"set the centre distance to {move * 1000:.6g} mm for the backlash asked for, or "
-                        "drop the `backlash`") if move is not None else "drop the `backlash`")
+                  f"`{pair.name}` has {total * 1000:.4g} mm of backlash, not the {num(stated) * 1000:.4g} mm "
+                  f"asked for: its centre distance opens {opened * 1000:.4g} mm beside the teeth's",
+                  pair.mesh.span, label="backlash from the teeth and from the centre distance",
+                  notes=("a stated backlash thins the teeth (a tooth thickness allowance, as `gearlang cad` "
+                         "builds them); a centre distance beyond the zero-backlash one opens "
+                         "j_t = 2 E (inv a' - inv a_w) more (Eq. 1.13)",),
+                  help=(f"set the centre distance to a_w = {zero * 1000:.6g} mm (the teeth then give the "
+                        f"backlash asked for), or drop the `backlash` (the centre distance alone "
+                        f"gives {opened * 1000:.4g} mm)") if zero is not None else
+                       "drop the `backlash`: the centre distance alone gives the backlash")
