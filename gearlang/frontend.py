@@ -6,6 +6,7 @@ syntax (parse, AST) -> semantics (imports, scopes, elaboration, checks) -> model
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import os
 from pathlib import Path
 from typing import Iterable
 
@@ -69,10 +70,13 @@ def compile_loaded(loaded: LoadedFile | None, diagnostics: Diagnostics) -> Compi
 
 
 def search_paths(include_paths: Iterable[Path | str] | Path | str) -> tuple[Path, ...]:
-    """The import search folders; one path given alone is one folder, not its letters."""
+    """The import search folders: those given (one path alone is one folder, not its
+    letters), then each folder of GEARLANG_PATH, as the command line has them."""
     if isinstance(include_paths, (str, Path)):
         include_paths = (include_paths,)
-    return tuple(Path(p) for p in include_paths)
+    given = [Path(p) for p in include_paths]
+    env = [Path(p) for p in os.environ.get("GEARLANG_PATH", "").split(os.pathsep) if p]
+    return tuple(dict.fromkeys(given + env))
 
 
 def compile_file(path: str | Path, *, include_paths: Iterable[Path | str] = ()) -> Compilation:
@@ -91,7 +95,15 @@ def compile_text(text: str, path: str = "<string>", *, include_paths: Iterable[P
 
 
 def looks_like_text(path_or_text: str) -> bool:
-    return "\n" in path_or_text or "{" in path_or_text
+    """Spec text rather than a path: it spans lines or opens a block, or it is one line
+    that names no file and reads as a statement (`param x = 3`, `import std.x`); a
+    one-line name of a missing `.gear` file stays a path (and is "not found")."""
+    if "\n" in path_or_text or "{" in path_or_text:
+        return True
+    one = path_or_text.strip()
+    if not one or one.endswith(".gear") or Path(one).exists():
+        return False
+    return " " in one and one.split()[0] in ("param", "import", "component", "train")
 
 
 def compile_any(path_or_text: str | Path, *, include_paths: Iterable[Path | str] = ()) -> Compilation:

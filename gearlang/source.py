@@ -22,8 +22,12 @@ class SourceFile:
     @staticmethod
     def from_text(text: str, path: str = "<string>") -> "SourceFile":
         """A lone `\r` (classic Mac OS line ends) is a line break, as for editors and the
-        LSP; it becomes `\n`, one character for one, so offsets and columns do not move."""
+        LSP; it becomes `\n`, one character for one, so offsets and columns do not move.
+        A byte-order mark opening the text (read by hand with encoding="utf-8") is blank
+        space, as it is when gearlang reads the file itself (utf-8-sig)."""
         text = _LONE_CR.sub("\n", text)
+        if text.startswith("\ufeff"):
+            text = " " + text[1:]
         starts = [0]
         for index, char in enumerate(text):
             if char == "\n":

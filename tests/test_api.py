@@ -160,3 +160,52 @@ def test_the_python_errors_say_where_and_how_many() -> None:
     assert str(raised.value).startswith("<string>:") and "(and 2 more: see .diagnostics)" in str(raised.value)
     with pytest.raises(KeyError, match="the file has 3 errors"):
         gearlang.analyze(text).ratio("a", "b")
+
+
+def test_a_gearlang_error_survives_pickling_as_a_worker_process_sends_it() -> None:
+    """multiprocessing pickles a worker's exception; rebuilt from its message alone it read
+    the message's letters as diagnostics, and Pool.map hung."""
+    import copy
+    import pickle
+    with pytest.raises(gearlang.GearlangError) as caught:
+        gearlang.load("train t {\n    mesh a -- b\n}\n")
+    back = pickle.loads(pickle.dumps(caught.value))
+    assert type(back) is gearlang.GearlangError
+    assert back.diagnostics == caught.value.diagnostics and str(back) == str(caught.value)
+    assert copy.copy(caught.value).diagnostics == caught.value.diagnostics
+
+
+def test_solve_and_torques_take_one_name_as_one_name() -> None:
+    # seed planetary, ring held: w_arm = Ns w_sun / (Ns + Nr), Nr = Ns + 2 Np (Eq. 1.23b)
+    train = gearlang.analyze(str(ROOT / "examples" / "seed" / "planetary.gear")).train()
+    one, listed = train.solve(held="annulus"), train.solve(held=["annulus"])
+    assert one == listed
+    named = {str(s): s for s in one["arm"].free_symbols}
+    ns, np_, w = named["Ns"], named["Np"], named["w_sun"]
+    assert sympy.simplify(one["arm"] - ns * w / (2 * ns + 2 * np_)) == 0
+    assert train.torques(held="annulus") == train.torques(held=["annulus"])
+
+
+def test_a_byte_order_mark_in_text_is_read_as_in_a_file() -> None:
+    spec = ("train t { ground f  gear a (teeth = 20)  gear b (teeth = 40)  revolute a, b -> f  "
+            "mesh a -- b  analyze { input a  output b } }")
+    assert gearlang.analyze("\ufeff" + spec).ratio("a", "b").g == sympy.Rational(-1, 2)
+
+
+def test_a_one_line_statement_is_text_and_a_gear_name_a_path() -> None:
+    assert gearlang.load("param x = 3").trains == ()   # compiled as text: no train, no error
+    with pytest.raises(gearlang.GearlangError, match="no-such.gear"):
+        gearlang.load("no-such.gear")
+
+
+def test_the_api_reads_gearlang_path_as_the_command_does(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    library, project = tmp_path / "lib", tmp_path / "project"
+    (library / "parts").mkdir(parents=True)
+    project.mkdir()
+    (library / "parts" / "counts.gear").write_text('param Nz = 24 "teeth"\n', encoding="utf-8")
+    spec = project / "uses.gear"
+    spec.write_text("import parts.counts\n", encoding="utf-8")
+    monkeypatch.setenv("GEARLANG_PATH", str(library))
+    assert gearlang.compile(str(spec)).ok
+    monkeypatch.delenv("GEARLANG_PATH")
+    assert not gearlang.compile(str(spec)).ok

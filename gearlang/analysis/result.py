@@ -383,8 +383,8 @@ class TrainAnalysis(Displayable):
         """`expr` with the bound params substituted, simplified to a canonical form."""
         return sympy.cancel(as_expr(expr).subs(self.bound))
 
-    def solve(self, held: Iterable[str] = (), engaged: Iterable[str] = (),
-              inputs: Iterable[str] | None = None) -> dict[str, Expr]:
+    def solve(self, held: Iterable[str] | str = (), engaged: Iterable[str] | str = (),
+              inputs: Iterable[str] | str | None = None) -> dict[str, Expr]:
         """Speeds of every body as exact expressions in the free input speeds `w_<input>`.
 
         `held`: bodies held still (besides ground); `engaged`: shift element names engaged;
@@ -392,11 +392,12 @@ class TrainAnalysis(Displayable):
         `KinematicsError` when the inputs do not match the mobility of that configuration.
         Params stay symbolic; apply `exact()` for bound values.
         """
-        return self.solver.solve(held=tuple(held), engaged=tuple(engaged),
-                                 inputs=None if inputs is None else tuple(inputs))
+        return self.solver.solve(held=_names(held), engaged=_names(engaged),
+                                 inputs=None if inputs is None else _names(inputs))
 
-    def torques(self, loads: Mapping[str, Expr] | None = None, held: Iterable[str] = (),
-                engaged: Iterable[str] = (), members: Iterable[str] | None = None) -> dict[str, Expr]:
+    def torques(self, loads: Mapping[str, Expr] | None = None, held: Iterable[str] | str = (),
+                engaged: Iterable[str] | str = (), members: Iterable[str] | str | None = None
+                ) -> dict[str, Expr]:
         """External torques on the loaded members by virtual work (Eq. 1.24-1.26).
 
         `members`: the bodies carrying external torques (default: every ground-jointed
@@ -405,9 +406,9 @@ class TrainAnalysis(Displayable):
         (default: T_<first member> as a symbol). Returns T for every member and, under the
         ground's name, the ground's reaction -(sum of the others), in the loads' terms.
         """
-        return self.solver.torques(loads=dict(loads or {}), held=tuple(held),
-                                   engaged=tuple(engaged),
-                                   members=None if members is None else tuple(members))
+        return self.solver.torques(loads=dict(loads or {}), held=_names(held),
+                                   engaged=_names(engaged),
+                                   members=None if members is None else _names(members))
 
     def ratio(self, input: str, output: str, held: Iterable[str] = (),
               state: str | None = None, engaged: Iterable[str] = ()) -> Ratio:

@@ -100,6 +100,11 @@ class GearlangError(Exception):
         super().__init__(first.located() + (f" (and {more} more: see .diagnostics)" if more > 0 else "")
                          if first else "gearlang error")
 
+    def __reduce__(self) -> tuple[type["GearlangError"], tuple[tuple[Diagnostic, ...]]]:
+        """Pickled (and copied) by its diagnostics, so that a worker process's error is
+        raised again whole in the parent (multiprocessing, concurrent.futures)."""
+        return (type(self), (self.diagnostics,))
+
 
 class InternalError(Exception):
     """A bug in gearlang, never the user's fault; reported with a request to file it."""
