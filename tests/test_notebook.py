@@ -89,6 +89,20 @@ def test_a_failed_analysis_shows_its_diagnostics() -> None:
     assert (failed._repr_markdown_() or "").startswith("```text\nerror[mesh-needs-dashes]")
 
 
+def test_a_file_with_one_bad_train_shows_the_error_and_the_good_train() -> None:
+    """As `gearlang analyze` does: the error, then the report of the train that analysed
+    (20 drives 40: g = -1/2); it showed the error alone."""
+    result = gearlang.analyze("train good {\n    ground f\n    gear a (teeth = 20)\n    gear b (teeth = 40)\n"
+                              "    revolute a, b -> f\n    mesh a -- b\n    analyze { input a  output b }\n}\n"
+                              "train bad {\n    ground f\n    gear a (teeth = 20)\n    revolute a -> f\n"
+                              "    mesh a -- zz\n}\n")
+    assert [t.name for t in result.trains] == ["good"] and result.has_errors
+    shown = result._repr_markdown_() or ""
+    assert shown.startswith("```text\nerror[unknown-name]")
+    assert "# Train `good`" in shown and "= −1/2" in shown
+    assert "error[unknown-name]" in (result._repr_html_() or "")
+
+
 def test_import_gearlang_stays_light() -> None:
     heavy = ("sympy", "networkx", "matplotlib", "build123d", "OCP", "lark", "pygments", "numpy")
     code = ("import sys, gearlang; print(sorted({m.split('.')[0] for m in sys.modules} & "

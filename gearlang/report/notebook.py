@@ -31,9 +31,13 @@ def render(obj: object, mime: str) -> str | None:
     if isinstance(obj, Model):
         return _model(obj, mime)
     if isinstance(obj, (AnalysisResult, TrainAnalysis)):
-        if isinstance(obj, AnalysisResult) and (obj.has_errors or obj.model is None):
+        if isinstance(obj, AnalysisResult) and (obj.model is None or not obj.trains):
             return _diagnostics(obj, mime)
-        return _report(_derivation(obj), mime)
+        report = _report(_derivation(obj), mime)
+        if isinstance(obj, AnalysisResult) and obj.has_errors and report is not None:
+            # the errors first, then the trains that did analyse (as `gearlang analyze`)
+            return (_diagnostics(obj, mime) or "") + report
+        return report
     return None
 
 
