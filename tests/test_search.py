@@ -297,3 +297,40 @@ def test_a_series_domain_searches_modules(tmp_path: Path, capsys: pytest.Capture
         str(expected[0][0])
     written = Path(data["candidates"][0]["file"]).read_text()
     assert f'param m = {float(expected[0][2]):g}mm "module"' in written      # 2.5mm
+
+
+ONE_TO_THREE_PLANETS = """
+param Ns in 12..14 "sun teeth"
+param Np in 12..14 "planet teeth"
+param n in [1, 2, 3]
+
+train one {
+    module     1mm
+    face_width 10mm
+    ground  frame
+    gear    sun     (teeth = Ns)
+    carrier arm
+    gear    planet  (teeth = Np) x n
+    ring    annulus (teeth = Ns + 2*Np)
+    revolute sun, arm, annulus -> frame
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- annulus
+    analyze { input sun  output arm  held annulus }
+    require planets_evenly_spaced
+}
+"""
+
+
+def test_one_planet_has_no_neighbour_to_clear() -> None:
+    """A single planet passes the clearance (analyze does not ask it there); the search
+    tested 2 a sin(pi/1) = 0 > 2 r_a and refused every one-planet design."""
+    found = set()
+    for ns in range(12, 15):
+        for np_ in range(12, 15):
+            for n in (1, 2, 3):
+                if (2 * ns + 2 * np_) % n == 0 and (n == 1 or _clearance(ns + np_, np_, n)):
+                    found.add((ns, np_, n))
+    assert {c for c in found if c[2] == 1} and len(found) == 21
+    result, _ = _run(ONE_TO_THREE_PLANETS)
+    assert _values(result.solutions) == found

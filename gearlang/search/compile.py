@@ -159,6 +159,8 @@ def compile_problem(train: Train, keep: int | None = None) -> Problem:
         exact = result.exact
         if isinstance(exact, sympy.Basic) and exact.has(MODULE):
             exact = exact.xreplace({MODULE: sympy.Integer(1)})  # module units: it factors out
+        if result.code == "planet-clearance":
+            exact = _one_planet_clears(exact, space)
         atoms += condition_atoms(exact, result.code)
     open_requirements: list[str] = []
     for requirement in train.requirements:
@@ -180,6 +182,22 @@ def compile_problem(train: Train, keep: int | None = None) -> Problem:
     objectives = [_objective(o, train, analysis) for o in (train.search.objectives if train.search else ())]
     keep = keep or (train.search.keep if train.search and train.search.keep else 20)
     return Problem(train.name, space, atoms, objectives, keep, open_requirements)
+
+
+def _one_planet_clears(condition: Any, space: Space) -> Any:
+    """The tip clearance 2 a sin(pi/n) > 2 r_a (Eq. 1.27) holds for n >= 2 planets; one
+    planet has no neighbour (the analysis does not ask it then). Where a searched count
+    may be 1, the condition is `n = 1 or clearance`, which sympy decides on the survivors;
+    elsewhere it stays a margin the kernels prune with."""
+    if not isinstance(condition, sympy.Basic):
+        return condition
+    values = {a.symbol: ([a.value(i) for i in range(a.size)] if a.exact is None else list(a.exact))
+              for a in space.axes}
+    for sine in condition.atoms(sympy.sin):
+        count = sympy.pi / sine.args[0]
+        if count in values and any(v == 1 for v in values[count]):
+            return sympy.Or(sympy.Eq(count, 1), condition)
+    return condition
 
 
 def split_extremes(atom: Atom) -> list[Atom]:
