@@ -334,3 +334,33 @@ def test_one_planet_has_no_neighbour_to_clear() -> None:
     assert {c for c in found if c[2] == 1} and len(found) == 21
     result, _ = _run(ONE_TO_THREE_PLANETS)
     assert _values(result.solutions) == found
+
+
+@pytest.mark.parametrize("objective,undefined", [
+    ("1/(Np - 15)", lambda np_: np_ == 15),        # 1/0 at Np = 15
+    ("sqrt(Np - 16)", lambda np_: np_ < 16),       # the root of a negative below 16
+])
+def test_an_objective_without_a_real_value_ranks_its_designs_last(objective, undefined) -> None:
+    """It crashed the text output (internal-error) or ranked 1/0 as if it were 0."""
+    spec = ONE_TO_THREE_PLANETS.replace("param Np in 12..14", "param Np in 12..20").replace(
+        "param n in [1, 2, 3]", "param n in [3]").replace(
+        "    require planets_evenly_spaced\n", f"    require planets_evenly_spaced\n    search {{ minimize {objective} }}\n")
+    result, _ = _run(spec)
+    order = [int(c.values[1]) for c in result.solutions]
+    assert order and any(undefined(np_) for np_ in order) and not all(undefined(np_) for np_ in order)
+    first_undefined = next(i for i, np_ in enumerate(order) if undefined(np_))
+    assert all(undefined(np_) for np_ in order[first_undefined:])   # after every defined one
+    defined = [np_ for np_ in order if not undefined(np_)]
+    value = (lambda x: F(1, x - 15)) if "1/" in objective else (lambda x: math.sqrt(x - 16))
+    assert [value(x) for x in defined] == sorted(value(x) for x in defined)
+
+
+def test_the_text_output_names_an_undefined_objective(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    spec = tmp_path / "undefined.gear"
+    spec.write_text(ONE_TO_THREE_PLANETS.replace("param n in [1, 2, 3]", "param n in [3]").replace(
+        "param Np in 12..14", "param Np in 15..16").replace(
+        "    require planets_evenly_spaced\n", "    require planets_evenly_spaced\n    search { minimize 1/(Np - 15) }\n"),
+        encoding="utf-8")
+    assert main(["search", str(spec)]) == 0
+    out = capsys.readouterr().out
+    assert "undefined (zoo)" in out and "internal-error" not in out

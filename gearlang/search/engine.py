@@ -25,8 +25,8 @@ from gearlang.search.bounds import Bound, find_bounds, interval
 from gearlang.search.compile import Atom, Problem
 from gearlang.search.space import CHUNK
 from gearlang.search.integers import Test, whole_test, whole_value
-from gearlang.search.kernels import (SLACK, as_fraction, evaluate_gcd, exact_kernel, fit, margin_sign_kernel,
-                                     numpy_kernel, numpy_pair_kernel)
+from gearlang.search.kernels import (SLACK, UNRANKED, as_fraction, evaluate_gcd, exact_kernel, fit,
+                                     margin_sign_kernel, numpy_kernel, numpy_pair_kernel, ranked)
 
 SMALL_FRONT = 2000
 """Solutions of one chunk up to which a multi-objective chunk drops the hopelessly
@@ -145,8 +145,11 @@ def _candidate(problem: Problem, k: Kernels, index: int, values: tuple[Fraction,
                whole: tuple[int, ...] | None = None) -> Candidate:
     objectives = tuple(None if f is None else (f(*values) if w is None or whole is None else w(whole))
                        for f, w in zip(k.objectives, k.whole_objectives))
-    key = tuple(Fraction(0) if v is None else (as_fraction(v) if o.sense == "minimize" else -as_fraction(v))
-                for v, o in zip(objectives, problem.objectives))
+    # an objective the kernel could not evaluate here (1/0) or whose value is not a real
+    # number ranks the design last; one with no closed form (no kernel) is measured later
+    key = tuple(Fraction(0) if f is None else UNRANKED if v is None or not ranked(v) else
+                (as_fraction(v) if o.sense == "minimize" else -as_fraction(v))
+                for v, f, o in zip(objectives, k.objectives, problem.objectives))
     return Candidate(index, values, objectives, key)
 
 

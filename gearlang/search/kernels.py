@@ -177,6 +177,11 @@ def sign(value: Any) -> int | None:
     return 0 if zero else None
 
 
+UNRANKED = Fraction(10) ** 60
+"""The sort key of an objective with no real finite value (1/0, the root of a negative):
+after every design that has one."""
+
+
 def as_fraction(value: Any) -> Fraction:
     """An exact Fraction of an objective value; an irrational one rounded at 50 digits (a
     sort key only: the reported value is the analysis' own)."""
@@ -187,3 +192,15 @@ def as_fraction(value: Any) -> Fraction:
     if value.is_Rational:
         return Fraction(int(value.p), int(value.q))
     return Fraction(str(sympy.Float(value.evalf(50), 50)))
+
+
+def ranked(value: Any) -> bool:
+    """Whether an objective value is a real, finite number that can rank a design."""
+    if isinstance(value, (Fraction, int)):
+        return True
+    if not isinstance(value, sympy.Basic) or not value.is_number:
+        return False
+    if value.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
+        return False
+    return value.is_real is not False and value.is_finite is not False and \
+        abs(sympy.im(value.evalf(30))) < 1e-25

@@ -16,6 +16,7 @@ from gearlang._version import __version__
 from gearlang.atomic import write_text
 from gearlang.model import Train
 from gearlang.search.compile import Problem
+from gearlang.search.kernels import ranked
 from gearlang.search.run import Design, SearchResult
 
 SI_SUFFIX = {"angle": "rad", "speed": "rad/s", "torque": "N*m", "power": "W", "force": "N",
@@ -138,6 +139,8 @@ def _value_text(value: Fraction, unit: str) -> str:
 
 
 def _objective_text(value: sympy.Expr, unit: str) -> str:
+    if not ranked(value):   # 1/0, the root of a negative: no value, ranked last
+        return f"undefined ({sympy.sstr(value)})"
     if unit in ("angle", "speed") and value.is_number:
         factor, suffix = DISPLAY[unit]
         return f"{float(value) * factor:.6g}{suffix}"

@@ -101,7 +101,7 @@ def verify(train: Train, problem: Problem, candidate: Candidate, front: int) -> 
 
 def _measured(train: Train, problem: Problem, candidate: Candidate) -> Candidate:
     """A solution whose objectives have no closed form, measured by its own analysis."""
-    from gearlang.search.kernels import as_fraction
+    from gearlang.search.kernels import UNRANKED, as_fraction, ranked
 
     bound = bind(train, problem, candidate.values)
     analysis = analyze_train(bound)
@@ -116,8 +116,10 @@ def _measured(train: Train, problem: Problem, candidate: Candidate) -> Candidate
             except req.Unavailable:
                 known = sympy.oo if objective.sense == "minimize" else -sympy.oo
         values.append(known)
-        big = Fraction(10) ** 60
-        fraction = (big if known == sympy.oo else -big) if known in (sympy.oo, -sympy.oo) else as_fraction(known)
+        if known in (sympy.oo, -sympy.oo) or not ranked(known):   # unmeasurable or undefined: last
+            key.append(UNRANKED)
+            continue
+        fraction = as_fraction(known)
         key.append(fraction if objective.sense == "minimize" else -fraction)
     return dataclasses.replace(candidate, objectives=tuple(values), key=tuple(key))
 
