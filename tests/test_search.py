@@ -225,11 +225,12 @@ def test_states_lists_every_combination_with_mobility_one(capsys: pytest.Capture
     simpson = Path(__file__).resolve().parent.parent / "examples" / "simpson_3speed.gear"
     assert main(["states", str(simpson), "--format", "json"]) == 0
     rows = json.loads(capsys.readouterr().out)["trains"][0]["combinations"]
-    ratios = {tuple(r["engaged"]): r["g"]["exact"] for r in rows}
+    ratios = {tuple(r["engaged"]): r["g"]["exact"] if r["g"] else r["note"] for r in rows}
     # hand derivation (docs/language.md, Simpson 30/72/72): first 12/29, second 12/17,
-    # third 1, reverse -5/12; both brakes hold the output
+    # third 1, reverse -5/12; both brakes hold the output; C2 clutches the input to the sun
+    # that B1 holds: the input is held, and the rest of the train keeps one freedom
     assert ratios == {("C1", "B2"): "12/29", ("C1", "B1"): "12/17", ("C1", "C2"): "1",
-                      ("C2", "B2"): "-5/12", ("B1", "B2"): "0"}
+                      ("C2", "B2"): "-5/12", ("B1", "B2"): "0", ("C2", "B1"): "the input is held"}
 
 
 def test_ctrl_c_keeps_what_was_found() -> None:

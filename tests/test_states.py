@@ -332,3 +332,58 @@ train t {
 """
     locks = [d for d in analyze(spec).diagnostics if d.code == "state-locks-train"]
     assert len(locks) == 1 and "`locked`" in locks[0].message
+
+
+SIMPSON_BY_BODIES = """
+train simpson_own {
+    module 1mm
+    face_width 10mm
+    ground case
+    shaft input, output
+    gear    sun (teeth = 30)
+    carrier fc
+    gear    fp  (teeth = 24) x 3
+    ring    fr  (teeth = 78)
+    carrier rc
+    gear    rp  (teeth = 18) x 3
+    ring    rr  (teeth = 66)
+    revolute input, sun, fc, fr, rc, rr -> case
+    revolute fp -> fc
+    revolute rp -> rc
+    mesh sun -- fp
+    mesh fp -- fr
+    mesh sun -- rp
+    mesh rp -- rr
+    join fc, rr, output
+    clutch C1 : input -- fr
+    clutch C2 : input -- sun
+    brake  B1 : sun
+    brake  B2 : rc
+    brake  B3 : fr
+    analyze { input input  output output }
+}
+"""
+
+
+def test_states_lists_a_combination_whose_one_freedom_holds_the_input() -> None:
+    """By hand, speeds (input, sun, out, fr, rc), out = fc = rr: Willis for each set
+    30 (sun - out) + 78 (fr - out) = 0 and 30 (sun - rc) + 66 (out - rc) = 0, one row per
+    element engaged (C1 input = fr, C2 input = sun, B1 sun = 0, B2 rc = 0, B3 fr = 0); the
+    combinations whose rows leave a one-dimensional solution are those listed, and where the
+    solution holds the input (C1 + B3, C2 + B1) there is no ratio: they were left out."""
+    from itertools import combinations
+    from gearlang.frontend import compile_text
+    from gearlang.search.shift import shift_combinations
+    rows = {"C1": [1, 0, 0, -1, 0], "C2": [1, -1, 0, 0, 0], "B1": [0, 1, 0, 0, 0],
+            "B2": [0, 0, 0, 0, 1], "B3": [0, 0, 0, 1, 0]}
+    willis = [[0, 30, -108, 78, 0], [0, 30, 66, 0, -96]]
+    expected = {}
+    for size in range(6):
+        for engaged in combinations(rows, size):
+            matrix = sympy.Matrix(willis + [rows[e] for e in engaged])
+            space = matrix.nullspace()
+            if len(space) == 1:
+                expected[frozenset(engaged)] = space[0][0] == 0   # the input held
+    found = shift_combinations(compile_text(SIMPSON_BY_BODIES).model.trains[0])
+    assert {frozenset(c.engaged): c.note == "the input is held" for c in found.rows} == expected
+    assert sum(expected.values()) == 2 and len(expected) == 11

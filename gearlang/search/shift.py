@@ -34,8 +34,10 @@ class ShiftError(Exception):
 @dataclass
 class Combination:
     engaged: tuple[str, ...]
-    ratio: sympy.Expr | None      # g, exact; None without an input and an output
+    ratio: sympy.Expr | None      # g, exact; None without an input and an output, or when
+                                  # the one freedom left is not the input's (`note` says why)
     state: str | None             # the declared state that engages exactly these
+    note: str | None = None       # why there is no ratio, when there is an input and output
 
 
 @dataclass
@@ -89,13 +91,14 @@ def shift_combinations(train: Train) -> ShiftCombinations:
             mobility = sum(1 for s in solution.free if any(s in solution.forms[b] for b in main))
             if mobility != 1:
                 continue
-            ratio = None
+            ratio, why = None, None
             if inp and out:
                 try:
                     ratio = as_expr(engine.ratio(inp, out, engaged=engaged).g)
-                except KinematicsError:
-                    continue  # the output does not follow the input (a free idler branch)
-            found.rows.append(Combination(engaged, ratio, named.get(frozenset(engaged))))
+                except KinematicsError as exc:   # one freedom left, but not the input's
+                    why = ("the input is held" if exc.code == "over-constrained"
+                           else "the output does not follow the input")
+            found.rows.append(Combination(engaged, ratio, named.get(frozenset(engaged)), why))
     return found
 
 
@@ -103,13 +106,15 @@ def combinations_text(found: ShiftCombinations) -> str:
     lines = [f"train `{found.train}`: {len(found.rows)} of {found.tried} combinations of "
              f"{', '.join(found.elements)} leave mobility 1"
              + (f"; g = w_{found.output} / w_{found.input}" if found.input and found.output else "")]
-    rows = [("engaged", "g", "i", "state")]
+    rows = [("engaged", "g", "i", "state", "note")]
     for c in found.rows:
         g = c.ratio
         rows.append((", ".join(c.engaged) or "(none)",
                      "-" if g is None else _shown(g),
-                     "-" if g is None or g == 0 else _shown(1 / g), c.state or ""))
-    widths = [max(len(r[i]) for r in rows) for i in range(4)]
+                     "-" if g is None or g == 0 else _shown(1 / g), c.state or "", c.note or ""))
+    columns = 5 if any(c.note for c in found.rows) else 4
+    rows = [row[:columns] for row in rows]
+    widths = [max(len(r[i]) for r in rows) for i in range(columns)]
     for row in rows:
         lines.append("  " + "  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip())
     return "\n".join(lines) + "\n"
@@ -132,5 +137,6 @@ def combinations_json(found: list[ShiftCombinations], file: str) -> dict[str, An
         {"train": f.train, "elements": list(f.elements), "input": f.input, "output": f.output,
          "tried": f.tried,
          "combinations": [{"engaged": list(c.engaged), "state": c.state, "g": value(c.ratio),
-                           "i": value(None if c.ratio is None or c.ratio == 0 else 1 / c.ratio)}
+                           "i": value(None if c.ratio is None or c.ratio == 0 else 1 / c.ratio),
+                           "note": c.note}
                           for c in f.rows]} for f in found]}

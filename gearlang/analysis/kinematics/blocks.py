@@ -124,7 +124,9 @@ def state_verdict(engine: Engine, state: State, input: str | None, outputs: tupl
             if exc.code == "over-constrained":
                 diags.append(dg.error(
                     "state-locks-train", f"state `{state.name}` locks `{input}`: {exc}",
-                    state.span, help=locks_help, **where))
+                    state.span, help=f"the train keeps one freedom here, but not `{input}`'s: release "
+                                     f"what holds `{input}` (a brake on it, or a clutch to a held member)",
+                    **where))
                 verdict = "locks"
                 break
             diags.append(dg.warning(
