@@ -365,3 +365,13 @@ def test_the_text_output_names_an_undefined_objective(tmp_path: Path, capsys: py
     assert main(["search", str(spec)]) == 0
     out = capsys.readouterr().out
     assert "undefined (zoo)" in out and "internal-error" not in out
+
+
+def test_csv_columns_are_unique_when_an_objective_is_a_param() -> None:
+    from gearlang.search.output import to_csv
+    spec = ONE_TO_THREE_PLANETS.replace(
+        "    require planets_evenly_spaced\n", "    require planets_evenly_spaced\n    search { minimize Np  maximize n }\n")
+    result, problem = _run(spec)
+    header = to_csv(result, problem).splitlines()[0].split(",")
+    assert header[:7] == ["rank", "front", "Ns", "Np", "n", "minimize Np", "maximize n"]
+    assert len(header) == len(set(header))

@@ -68,6 +68,7 @@ def test_each_objective_keeps_its_own_measures_and_unit() -> None:
     ("minimize sun.x", "not-an-instance", "sun", "`sun` is a gear, it has no members"),
     ("keep nope\n    minimize Ns", "unknown-name", "nope", "no parameter named `nope`"),
     ("keep 2.5\n    minimize Ns", "bad-value", "2.5", "whole number of designs"),
+    ("keep 0\n    minimize Ns", "bad-value", "0", "positive whole number of designs"),
 ])
 def test_a_bad_item_is_one_located_error(items: str, code: str, token: str, message: str) -> None:
     text = SPEC.replace("ITEMS", items)

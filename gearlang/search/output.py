@@ -87,7 +87,10 @@ def to_csv(result: SearchResult, problem: Problem) -> str:
     ratio_names = []
     for design in result.designs[:1]:
         ratio_names = [_ratio_name(r) for r in design.ratios]
-    writer.writerow(["rank", "front"] + names + [o.text for o in problem.objectives] + ratio_names)
+    # an objective that reads as a param's name (`minimize Nr`) gets its sense, so that
+    # every column has a name of its own
+    objectives = [f"{o.sense} {o.text}" if o.text in names else o.text for o in problem.objectives]
+    writer.writerow(["rank", "front"] + names + objectives + ratio_names)
     for number, design in enumerate(result.designs, 1):
         row: list[Any] = [number, design.front]
         row += [_display(design.params[n], units[n])[0] for n in names]

@@ -99,7 +99,7 @@ def build_search(block: ast.SearchBlock, ctx: Context, evaluate: Evaluator,
                 continue
             if value.kind != "count" or not (isinstance(value.expr, sympy.Basic) and value.expr.is_Integer
                                              and value.expr > 0):
-                diagnostics.add(error("bad-value", "`keep` takes a whole number of designs",
+                diagnostics.add(error("bad-value", "`keep` takes a positive whole number of designs",
                                       value.span, label=f"this is {shown(value)}",
                                       help="write e.g. `keep 20`"))
                 ok = False
