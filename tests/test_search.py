@@ -375,3 +375,14 @@ def test_csv_columns_are_unique_when_an_objective_is_a_param() -> None:
     header = to_csv(result, problem).splitlines()[0].split(",")
     assert header[:7] == ["rank", "front", "Ns", "Np", "n", "minimize Np", "maximize n"]
     assert len(header) == len(set(header))
+
+
+def test_write_names_the_design_files_an_earlier_run_left(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    spec = tmp_path / "one.gear"
+    spec.write_text(ONE_TO_THREE_PLANETS, encoding="utf-8")
+    designs = tmp_path / "designs"
+    assert main(["search", str(spec), "--keep", "3", "--write", str(designs)]) == 0
+    assert main(["search", str(spec), "--keep", "1", "--write", str(designs)]) == 0
+    out = capsys.readouterr()
+    assert sorted(p.name for p in designs.iterdir()) == ["one_1.gear", "one_2.gear", "one_3.gear"]   # kept
+    assert "also holds 2 design file(s) of an earlier run, not this search's: one_2.gear, one_3.gear" in out.out + out.err

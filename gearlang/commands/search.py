@@ -189,6 +189,12 @@ def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic],
         if missing:
             result.notes.append("declared in an imported file, left as written: "
                                 + ", ".join(f"`{m}`" for m in missing))
+        stale = sorted(p.name for p in Path(args.write).glob(f"{train.name}_*.gear")
+                       if p.stem[len(train.name) + 1:].isdigit() and str(p) not in written)
+        if stale:   # an earlier run's designs: said, not deleted (they may be the user's now)
+            result.notes.append(f"{args.write} also holds {len(stale)} design file(s) of an earlier "
+                                f"run, not this search's: {', '.join(stale[:5])}"
+                                + (", ..." if len(stale) > 5 else ""))
     data = to_json(result, problem, display_name(str(args.file)), shown, written)
     if fmt == "json":
         sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
