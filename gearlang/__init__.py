@@ -20,6 +20,7 @@ __all__ = [
     "load",
     "compile",
     "analyze",
+    "to_json",
     "AnalysisResult",
     "TrainAnalysis",
     "Ratio",
@@ -55,11 +56,22 @@ def compile(path_or_text: str | Path, *,  # noqa: A001 - the verb users expect
     return compile_any(path_or_text, include_paths=include_paths)
 
 
-def analyze(path_or_text: str | Path, *, include_paths: Iterable[str | Path] = ()) -> AnalysisResult:
-    """Compile and analyse: mobility, closure, ratios, tables, constraints, pairs."""
+def analyze(path_or_text: str | Path, *, include_paths: Iterable[str | Path] = (),
+            train: str | None = None) -> AnalysisResult:
+    """Compile and analyse: mobility, closure, ratios, tables, constraints, pairs.
+    `train`: only that train, with its own and the file's diagnostics (the CLI's --train)."""
     from gearlang.analysis.api import analyze as _analyze
 
-    return _analyze(path_or_text, include_paths=include_paths)
+    return _analyze(path_or_text, include_paths=include_paths, train=train)
+
+
+def to_json(result: AnalysisResult, file: str | None = None) -> dict[str, Any]:
+    """The object `gearlang analyze --format json` prints (docs/json.md) for a result;
+    `file`: the name it gives the spec (default: the model's path, as compiled)."""
+    from gearlang.report.json_out import report_json
+
+    name = file if file is not None else (result.model.path if result.model is not None else "<string>")
+    return report_json(result, name)
 
 
 def _notebook(obj: object, mime: str) -> str | None:
@@ -88,3 +100,8 @@ def __getattr__(name: str) -> Any:
     if module is None:
         raise AttributeError(f"module 'gearlang' has no attribute {name!r}")
     return getattr(module, name)
+
+
+def __dir__() -> list[str]:
+    """The lazily loaded exports too, for tab completion in a notebook."""
+    return sorted(set(globals()) | set(__all__))

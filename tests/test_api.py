@@ -209,3 +209,15 @@ def test_the_api_reads_gearlang_path_as_the_command_does(tmp_path: Path, monkeyp
     assert gearlang.compile(str(spec)).ok
     monkeypatch.delenv("GEARLANG_PATH")
     assert not gearlang.compile(str(spec)).ok
+
+
+def test_to_json_is_the_command_s_json_and_train_chooses_one(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+    from gearlang.cli import main
+    spec = str(ROOT / "examples" / "worm_reducer.gear")
+    assert main(["analyze", spec, "--format", "json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    made = json.loads(json.dumps(gearlang.to_json(gearlang.analyze(spec), printed["file"])))
+    assert made == printed
+    assert [t.name for t in gearlang.analyze(spec, train="hoist").trains] == ["hoist"]
+    assert "to_json" in dir(gearlang) and "Session" in dir(gearlang)
