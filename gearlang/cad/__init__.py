@@ -23,7 +23,7 @@ from typing import Any
 def build(model: Any, train: str | None = None, at: float = 0.0, show: bool = True) -> Any:
     """Build the assembly of `model` (a path, spec text or Model) posed at input angle
     `at` (rad); returns a build123d Compound and shows it in ocp_vscode when installed."""
-    from gearlang.cad.checks.refusals import layout_diagnostics
+    from gearlang.cad.checks.refusals import analysis_errors, layout_diagnostics
     from gearlang.cad.export.formats import to_compound
     from gearlang.cad.layout.build import prepare
     from gearlang.cad.layout.mapping import cad_diagnostics
@@ -35,7 +35,8 @@ def build(model: Any, train: str | None = None, at: float = 0.0, show: bool = Tr
         from gearlang.frontend import load
         model = load(model)
     chosen = model.train(train)
-    problems = cad_diagnostics(chosen)
+    problems = [d for d in cad_diagnostics(chosen) if d.severity.value == "error"] or \
+        analysis_errors(model, chosen)   # what `gearlang cad` refuses, refused here too
     if problems:
         raise GearlangError(problems)
     layout = prepare(model, chosen)

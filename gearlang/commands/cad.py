@@ -75,21 +75,12 @@ def _load(args: argparse.Namespace, progress: Callable[[str], None] = lambda mes
         return None, None, EXIT_USAGE
     from gearlang.cad.layout.mapping import cad_diagnostics
     diagnostics += cad_diagnostics(train)   # codegen writes every train cad builds
-    diagnostics += _analysis_errors(model, train)
+    from gearlang.cad.checks.refusals import analysis_errors
+    diagnostics += analysis_errors(model, train)
     _render(diagnostics, args)
     if any(d.severity.value == "error" for d in diagnostics):
         return None, None, EXIT_ERRORS
     return model, train, EXIT_OK
-
-
-def _analysis_errors(model: Model, train: Train) -> list:
-    """The errors `gearlang check` finds in the train's analysis (a pointed tooth, a pair
-    that jams, planets that collide): what would not build or mesh is refused before any
-    geometry. A failed `require` is a design goal missed, not a part that cannot be made:
-    it does not stop the build."""
-    from gearlang.analysis.api import analyze_model
-    found = analyze_model(model, [train], report=False).diagnostics
-    return [d for d in found if d.severity.value == "error" and not d.code.startswith("requirement-")]
 
 
 class Progress:

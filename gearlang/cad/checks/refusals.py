@@ -23,7 +23,7 @@ from gearlang.cad.layout.placement import Layout
 from gearlang.cad.profiles.noncircular import crossing, dense_outline
 from gearlang.diagnostics import Diagnostic, Label, error
 from gearlang.limits import current
-from gearlang.model import Mesh
+from gearlang.model import Mesh, Model, Train
 
 # analysis codes whose error means the solids would interpenetrate, cannot be placed, or
 # do not keep a tooth pair in contact (contact ratio below 1: the flanks part at times)
@@ -158,3 +158,13 @@ def too_slow(layout: Layout, where: str) -> Diagnostic:
                  f"{limit:g} s and was stopped (at {where})", layout.train.span,
                  label="this train", help="raise the limit with `--limit cad_seconds=...`, "
                                           "or build fewer or coarser parts")
+
+
+def analysis_errors(model: Model, train: Train) -> list[Diagnostic]:
+    """The errors `gearlang check` finds in the train's analysis (a pointed tooth, a pair
+    that jams, planets that collide): what would not build or mesh is refused before any
+    geometry. A failed `require` is a design goal missed, not a part that cannot be made:
+    it does not stop the build."""
+    from gearlang.analysis.api import analyze_model
+    found = analyze_model(model, [train], report=False).diagnostics
+    return [d for d in found if d.severity.value == "error" and not d.code.startswith("requirement-")]
