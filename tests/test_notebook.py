@@ -139,7 +139,7 @@ def test_mypy_strict_sees_the_real_classes(tmp_path: Path) -> None:
     assert revealed == [
         "gearlang.analysis.result.AnalysisResult", "gearlang.analysis.result.TrainAnalysis",
         "gearlang.analysis.result.Ratio", "gearlang.model.Model", "gearlang.model.Train",
-        "gearlang.frontend.Compilation", "gearlang.model.Model | None"], run.stdout
+        "gearlang.frontend.Compilation", "gearlang.model.Model | None", "Any | None", "Any"], run.stdout
 
 
 def test_a_notebook_displays_the_report(tmp_path: Path) -> None:

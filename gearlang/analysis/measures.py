@@ -9,7 +9,7 @@ assembly conditions are computed here when the room that makes them has not run.
 from __future__ import annotations
 
 import importlib.util
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import sympy
 
@@ -17,7 +17,10 @@ from gearlang.analysis.result import KinematicsError
 from gearlang.model import Measure, Train
 from gearlang.exact import as_expr
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 class Unavailable(Exception):

@@ -23,7 +23,7 @@ planets N_p = (N_r - N_s)/2 of each ring, (N_s + N_r1)/(N_r2 - N_r1).
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Any, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
 import sympy
 
@@ -32,7 +32,10 @@ from gearlang.diagnostics import Diagnostic, note
 from gearlang.model import Analysis, JointKind, MeshKind, ShiftKind, Train
 from gearlang.exact import as_expr
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 SYMBOLIC_LIMIT = 6
 FREE_TEETH = "meshes with free tooth counts"
 """Meshes with free tooth counts beyond which the symbolic solve swells (then: skipped)."""

@@ -4,13 +4,16 @@ sign of the output's direction (an external mesh reverses it, an internal one ke
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import sympy
 
 from gearlang.model import Measure
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 RATIOS = ("ratio", "g")
 REDUCTIONS = ("reduction", "i")

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import sympy
 
@@ -24,7 +24,10 @@ from gearlang.model import CHECK_NAMES, MEASURE_NAMES, Measure, Requirement, Tra
 from gearlang.source import Span
 from gearlang.exact import as_expr
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 CHECKS: dict[str, tuple[str, ...]] = {
     "planets_evenly_spaced": ("planet-spacing", "fergusson-assembly"),

@@ -23,7 +23,10 @@ from gearlang.exact import as_expr
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from gearlang.model import Model, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def symbol_name(body: str) -> str:

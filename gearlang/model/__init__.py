@@ -17,6 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
+from typing import TYPE_CHECKING
+
 import sympy
 
 from gearlang.display import Displayable
@@ -65,7 +67,10 @@ class ShiftKind(str, Enum):
     BRAKE = "brake"    # engaged: the member is held to ground
 
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 @dataclass(frozen=True, slots=True)

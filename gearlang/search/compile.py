@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import sympy
 
@@ -28,7 +28,10 @@ from gearlang.model import Measure, Requirement, Train
 from gearlang.search.kernels import is_rational
 from gearlang.search.space import Space, axis
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 @dataclass(frozen=True)

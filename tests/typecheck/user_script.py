@@ -19,6 +19,9 @@ reveal_type(model.trains[0])
 compilation = gearlang.compile("examples/seed/planetary.gear")
 reveal_type(compilation)
 reveal_type(compilation.model)
+reveal_type(ratio.i)   # a sympy value (Any to mypy, sympy being untyped) or None
+if ratio.i is not None:
+    reveal_type(ratio.i)   # checked: an unresolvable alias made this branch unreachable to mypy
 
 
 def reduction(path: str) -> str:

@@ -9,7 +9,7 @@ them over a train and turns violations into diagnostics.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Sequence
+from typing import TYPE_CHECKING, Any, Iterable, Sequence
 
 import sympy
 
@@ -20,7 +20,10 @@ from gearlang.model import Gear, GearKind, Mesh, Train
 from gearlang.source import Span
 from gearlang.exact import as_expr
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 MODULE = sympy.Symbol("m", positive=True)
 """The module where the spec gives none (it cancels from every tooth-count condition)."""
 COUNT = sympy.Symbol("n", positive=True, integer=True)

@@ -5,13 +5,18 @@ from __future__ import annotations
 
 import math
 
+from typing import TYPE_CHECKING
+
 import sympy
 
 from gearlang.analysis.constraints.assembly import (COUNT, ConstraintResult, Context, center, decide,
                                         length_text)
 from gearlang.analysis.constraints.planet_sets import Cluster
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def _tip_radius(ctx: Context, gear: str, generic: bool) -> Expr:

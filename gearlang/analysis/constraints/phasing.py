@@ -20,14 +20,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import reduce
-from typing import Callable, Sequence
+from typing import TYPE_CHECKING, Callable, Sequence
 
 import sympy
 
 from gearlang.model import MeshKind, Train
 from gearlang.analysis.constraints.planet_sets import Cluster
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 GCD = sympy.Function("gcd")
 """An unevaluated gcd for symbolic tooth counts (sympy.gcd of two symbols is 1)."""
 

@@ -14,11 +14,16 @@ The formulas only; assembly.py applies them to a planet's meshes.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import sympy
 
 from gearlang.analysis.geometry.involute import NoZeroBacklash, inv, is_num, working_pressure_angle
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def transverse_angle(alpha_n: Expr, helix: Expr) -> Expr:

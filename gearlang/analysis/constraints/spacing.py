@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import sympy
 
@@ -14,7 +14,10 @@ from gearlang.analysis.constraints.phasing import phase_rows, spacing_terms
 from gearlang.analysis.constraints.planet_sets import CentralMesh, Cluster
 from gearlang.model import GearKind
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def rings_in_words(count: int) -> str:

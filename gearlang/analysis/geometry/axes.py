@@ -7,11 +7,16 @@ written relative to (pitch-line speed), and for finding meshes that share one pa
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import sympy
 
 from gearlang.model import Joint, JointKind, Mesh, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def revolute_of(train: Train, body: str) -> Joint | None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import Any, Iterable
+from typing import TYPE_CHECKING, Any, Iterable
 
 import sympy
 
@@ -27,7 +27,10 @@ from gearlang.diagnostics import Diagnostic, Label, error, note, warning
 from gearlang.model import Gear, MeshKind, Train
 from gearlang.source import Span
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 CONTACT_WARN = 1.2
 CONTACT_ERROR = 1.0
 SPUR_SPEED_LIMIT = 25.0      # m/s: spur gears beyond this need precision grades (AGMA 2001 guidance)

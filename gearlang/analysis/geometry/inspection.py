@@ -26,7 +26,10 @@ from gearlang.analysis.geometry.involute import ToothGeometry, inv, is_num, mp, 
 if TYPE_CHECKING:  # pragma: no cover
     from gearlang.model import Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def base_helix_angle(alpha_n: Expr, beta: Expr) -> Expr:

@@ -10,7 +10,7 @@ Fergusson's paradox) in `reverted.py`, bevel and crossed pairs in `spatial.py`.
 from __future__ import annotations
 
 import functools
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import sympy
 
@@ -29,7 +29,10 @@ __all__ = ["INCH", "PairGeometry", "Quantity", "analyze_pairs", "analyze_pair", 
 from gearlang.diagnostics import Diagnostic, error
 from gearlang.model import Gear, GearKind, Mesh, MeshKind, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 @functools.lru_cache(maxsize=1024, typed=True)

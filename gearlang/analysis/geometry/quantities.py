@@ -6,14 +6,17 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import sympy
 
 from gearlang.analysis.geometry.involute import ToothGeometry, is_num, num
 from gearlang.model import Mesh, MeshKind
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 INCH = sympy.Rational(127, 5000)
 
 

@@ -9,6 +9,8 @@ the normal-section estimate with virtual spur gears of z / cos^3(beta) teeth.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import sympy
 
 from gearlang.analysis.geometry import involute as inv_
@@ -16,7 +18,10 @@ from gearlang.analysis.geometry.involute import ToothGeometry, is_num
 from gearlang.analysis.geometry.tooth import add_circles, side_of, signed_spiral
 from gearlang.model import Gear, Mesh, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def _virtual(t: ToothGeometry, teeth: Expr) -> ToothGeometry:

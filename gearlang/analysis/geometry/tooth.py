@@ -6,13 +6,18 @@ both put the same circles under the same names.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import sympy
 
 from gearlang.analysis.geometry.involute import ToothGeometry, is_num
 from gearlang.analysis.geometry.quantities import PairGeometry
 from gearlang.model import Gear, Hand
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def tooth_of(gear: Gear, module_n: Expr, internal: bool) -> ToothGeometry:

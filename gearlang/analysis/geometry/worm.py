@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import math
 
+from typing import TYPE_CHECKING
+
 import sympy
 
 from gearlang.analysis.geometry.axes import given_center_distance
@@ -28,7 +30,10 @@ from gearlang.analysis.geometry.quantities import PairGeometry
 from gearlang.diagnostics import Diagnostic, Label, error, note
 from gearlang.model import Gear, GearKind, Hand, Mesh, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 _DEG = 57.29577951308232
 
 

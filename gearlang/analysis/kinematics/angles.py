@@ -12,7 +12,7 @@ position (v = 0), where the spec's g(v) starts.
 
 from __future__ import annotations
 
-from typing import Callable, Mapping
+from typing import TYPE_CHECKING, Callable, Mapping
 
 import sympy
 
@@ -20,7 +20,10 @@ from gearlang.analysis.noncircular.transmission import V, integrate_exact, signe
 from gearlang.analysis.result import symbol_name
 from gearlang.model import MeshKind, Transmission
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 INPUT_ANGLE = V
 """The input's angle v (the seed's v_i), the variable of every noncircular ratio G(v)."""
 INTEGRATE_SECONDS = 2.0

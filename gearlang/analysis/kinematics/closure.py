@@ -31,7 +31,7 @@ from __future__ import annotations
 from collections import defaultdict, deque
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
-from typing import Iterable, Mapping
+from typing import TYPE_CHECKING, Iterable, Mapping
 
 import sympy
 
@@ -44,7 +44,10 @@ from gearlang.analysis.result import KinematicsError, Relation, speed_symbol
 from gearlang.model import GearKind, Hand, MeshKind, ShiftKind
 from gearlang.exact import as_expr
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 Form = dict  # sympy.Symbol -> coefficient (an Atom of the arena): a linear form in the free speeds
 
 

@@ -18,12 +18,15 @@ import heapq
 import random
 from fractions import Fraction
 from functools import lru_cache
-from typing import Union
+from typing import TYPE_CHECKING, Union
 
 import sympy
 from sympy.core.basic import ordering_of_classes
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 PRIME = 2**61 - 1   # probes are evaluated modulo this prime (Schwartz-Zippel over GF(p))
 SMALL = 4           # a product of at most this many leaves is inlined into a product of it

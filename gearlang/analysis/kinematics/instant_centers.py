@@ -17,6 +17,8 @@ from __future__ import annotations
 
 from itertools import combinations
 
+from typing import TYPE_CHECKING
+
 import sympy
 
 from gearlang.analysis.kinematics.graph import MechanismGraph, MeshEdge
@@ -24,7 +26,10 @@ from gearlang.analysis.kinematics.closure import pitch_radius, tidy
 from gearlang.analysis.result import InstantCenter, PitchPointVelocity, speed_symbol
 from gearlang.model import MeshKind
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def parallel_axes(graph: MechanismGraph) -> bool:

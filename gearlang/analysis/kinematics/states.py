@@ -10,7 +10,7 @@ output (Table 1.3) and the linear relation of the main members' speeds (Eq. 1.23
 from __future__ import annotations
 
 from itertools import combinations
-from typing import Iterable
+from typing import TYPE_CHECKING, Iterable
 
 import sympy
 
@@ -23,7 +23,10 @@ from gearlang.analysis.result import (CompoundForm, KinematicsError, Ratio, Spee
 from gearlang.exact import as_expr
 from gearlang.model import MeshKind, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 class Engine:

@@ -11,7 +11,7 @@ set as one body does no work. The ground's reaction is whatever balances the res
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Iterable, Mapping
+from typing import TYPE_CHECKING, Iterable, Mapping
 
 import sympy
 
@@ -22,7 +22,10 @@ from gearlang.analysis.result import (BodyMotion, KinematicsError, TorqueRelatio
 from gearlang.model import Analysis, ShiftKind
 from gearlang.exact import as_expr
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 def torques(closure: Closure, loads: Mapping[str, Expr], held: Iterable[str] = (),

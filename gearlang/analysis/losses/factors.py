@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Iterable
+from typing import TYPE_CHECKING, Iterable
 
 import sympy
 
@@ -23,7 +23,10 @@ from gearlang.analysis.geometry.worm import (efficiency_wheel_driving, efficienc
 from gearlang.diagnostics import Diagnostic, error, warning
 from gearlang.model import Mesh, MeshKind, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 @dataclass(frozen=True)

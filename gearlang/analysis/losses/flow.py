@@ -13,7 +13,7 @@ or whose directions never settle, is self-locking from that input.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import sympy
 
@@ -21,7 +21,10 @@ from gearlang.analysis.losses.network import Network
 from gearlang.analysis.power import mesh_loads
 from gearlang.exact import as_expr
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 ONE = sympy.Integer(1)
 TOLERANCE = 1e-12
 """A rolling power below this share of the input power has no direction (an idle mesh)."""

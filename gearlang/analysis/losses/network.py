@@ -10,7 +10,7 @@ are listed in `skipped`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable
+from typing import TYPE_CHECKING, Iterable
 
 import sympy
 
@@ -18,7 +18,10 @@ from gearlang.analysis.constraints.planet_sets import JoinGroups
 from gearlang.analysis.geometry.worm import worm_ratio
 from gearlang.model import GearKind, JointKind, MeshKind, ShiftKind, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ some mesh an efficiency or a friction (the others stay ideal, as the seed's Eq. 
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import sympy
 
@@ -20,7 +20,10 @@ from gearlang.diagnostics import Diagnostic, note, warning
 from gearlang.model import Analysis, Train
 from gearlang.exact import as_expr
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 ONE = sympy.Integer(1)
 NOT_FOLLOWING = "the output does not follow from the input with those members held"
 

@@ -32,7 +32,10 @@ from gearlang.analysis.noncircular.centrodes import numpy_function
 from gearlang.diagnostics import Diagnostic, error, warning
 from gearlang.model import Mesh, MeshKind, Train
 
-Expr = sympy.Expr
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
+else:
+    Expr = sympy.Expr
 V = sympy.Symbol("v", real=True)
 INTEGRATE_SECONDS = 5.0
 ANTIDERIVATIVE_SECONDS = 2.0
