@@ -101,9 +101,14 @@ def looks_like_text(path_or_text: str) -> bool:
     if "\n" in path_or_text or "{" in path_or_text:
         return True
     one = path_or_text.strip()
-    if not one or one.endswith(".gear") or Path(one).exists():
+    if not one or one.endswith(".gear"):
         return False
-    return " " in one and one.split()[0] in ("param", "import", "component", "train")
+    if " " not in one or one.split()[0] not in ("param", "import", "component", "train"):
+        return False
+    try:
+        return not Path(one).exists()
+    except (OSError, ValueError):   # a name too long for a path, or a NUL in it: text
+        return True
 
 
 def compile_any(path_or_text: str | Path, *, include_paths: Iterable[Path | str] = ()) -> Compilation:
