@@ -307,7 +307,7 @@ def test_single_pair_labels_are_table_1_1_and_the_integral():
     text = report(analyze(Path(__file__).parent / "reports" / "noncircular.gear"), "text")
     section = text.split("Noncircular pairs")[1]
     assert "Eq. 1.14" not in section and "Eq. 1.15" not in section
-    assert "g'(v) = -3*sin(v)/10   (Table 1.1)" in section
+    assert "g'(v) = 3*sin(v)/10   (Table 1.1)" in section   # of g = -3 cos(v)/10 - 1, signed
     assert "v_o = -v - 3*sin(v)/10   (§1.15)" in section
     chain = report(analyze(CHAIN), "text")
     assert "(Eq. 1.14-1.16" in chain.split("Ratios")[1]

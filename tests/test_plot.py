@@ -133,3 +133,43 @@ def test_an_output_whose_suffix_is_no_figure_format_is_a_misuse(tmp_path, capsys
     assert main(["plot", str(planetary), "-o", str(target)]) == 2
     assert "cannot tell the format from `.jpg`" in capsys.readouterr().err
     assert not (tmp_path / "plots").exists()
+
+
+PAIR = """train t {{
+    module 2mm
+    ground frame
+    {kind_a} a (noncircular)
+    {kind_b} b (noncircular)
+    revolute a -> frame
+    revolute b -> frame at {at}
+    mesh a -- b g(v) = {g}
+}}
+"""
+
+
+@pytest.mark.parametrize("kind_a,kind_b,at,g0,g", [
+    ("gear", "gear", 60, 1.3, "1 + 3/10*cos(v)"),      # external
+    ("gear", "ring", 20, 0.6, "1/2 + 1/10*cos(v)"),    # the ring driven: the pitch point beyond the pinion
+    ("ring", "gear", 20, 2.1, "2 + 1/10*cos(v)"),      # the ring driving: beyond the output pinion
+])
+def test_the_two_centrodes_touch_at_the_pitch_point(kind_a, kind_b, at, g0, g) -> None:
+    """At v = 0 each curve, drawn about its own axis (the input's at 0, the output's at E as
+    placed), passes through the pitch point, by hand at x = E g / (g - 1) for an internal pair
+    and E g / (1 + g) for an external one (Eq. 1.5a). The ring's curve was drawn about -E."""
+    from gearlang.analysis.api import analyze
+    (found,) = analyze(PAIR.format(kind_a=kind_a, kind_b=kind_b, at=f"{at}mm", g=g)).trains[0].noncircular
+    c = found.centrodes
+    xi, yi = c.points_in()
+    xo, yo = c.points_out()
+    e = at / 1000
+    pitch = e * g0 / (g0 - 1) if c.internal else e * g0 / (1 + g0)
+    assert xi[0] == pytest.approx(pitch, rel=1e-9) and e + xo[0] == pytest.approx(pitch, rel=1e-9)
+    assert abs(yi[0]) < 1e-12 * e and abs(yo[0]) < 1e-12 * e
+
+
+def test_a_pair_the_analysis_refuses_is_plotted_with_its_error_and_exit_1(tmp_path, capsys) -> None:
+    spec = _write(tmp_path, "neg.gear", PAIR.format(kind_a="gear", kind_b="gear", at="60mm", g="1/2 + cos(v)"))
+    assert main(["plot", spec, "-o", str(tmp_path / "out")]) == 1
+    err = capsys.readouterr().err
+    assert "error[centrode-crosses-axis]" in err
+    assert any((tmp_path / "out").glob("*centrodes*"))

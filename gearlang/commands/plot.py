@@ -97,6 +97,13 @@ def run(args: argparse.Namespace) -> int:
         return usage("plot", f"cannot make the folder {folder}: {exc.strerror or exc}")
     kinds = _kinds(args)
     diagrams = tuple(k for k in KINDS if k in kinds)
+    from gearlang.analysis.api import analyze_model
+    analysed = analyze_model(compilation.model, trains, report=bool(diagrams))
+    # what `gearlang check` refuses is said, and the exit is 1; the figures are still drawn
+    # (a self-crossing centrode is easier to mend when one sees it)
+    refused = [d for d in analysed.diagnostics if d.severity.value == "error"]
+    if refused:
+        sys.stderr.write(render_all(refused, colour))
 
     def draw(into: Path) -> list[Path]:
         out: list[Path] = []
@@ -104,10 +111,9 @@ def run(args: argparse.Namespace) -> int:
             for train in trains:
                 out += plot_train(plt, train, into, formats)
         if diagrams:
-            from gearlang.analysis.api import analyze_model
             from gearlang.report.diagrams.figures import plot_diagrams
 
-            for ta in analyze_model(compilation.model, trains).trains:
+            for ta in analysed.trains:
                 out += plot_diagrams(plt, ta, into, formats, diagrams)
         return out
 
@@ -123,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(f"gearlang: nothing to plot (no {' or '.join(sorted(kinds))} figure applies"
                          " to this file)\n" if kinds != {"pairs"} else
                          "gearlang: nothing to plot (no circular or noncircular pairs with geometry)\n")
-    return EXIT_OK
+    return EXIT_ERRORS if refused else EXIT_OK
 
 
 def _kinds(args: argparse.Namespace) -> set[str]:

@@ -82,7 +82,7 @@ def centrode_figure(plt: Any, train: str, result: Any) -> Any:
     e = c.center_distance * f
     xi, yi = c.points_in()
     xo, yo = c.points_out()
-    ox = -e if c.internal else e
+    ox = e   # the output's axis where the spec puts it (a ring's too: its curve reaches round)
     fig, ax = plt.subplots(figsize=(7.5, 6))
     ax.plot(numpy.append(xi, xi[0]) * f, numpy.append(yi, yi[0]) * f, color="tab:blue",
             label=f"`{result.a}` (input) centrode")

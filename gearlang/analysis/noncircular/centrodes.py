@@ -72,7 +72,9 @@ class Centrodes:
         signed v_o (negative for external pairs), so phi_o = pi - v_o_signed."""
         import numpy
         signed = self.v_out if self.internal else -self.v_out
-        phi = numpy.pi - signed
+        # towards the input, except an internal pair's output pinion (g > 1: a ring drives),
+        # whose pitch point lies beyond it, away from the input's axis
+        phi = (0.0 if self.internal and numpy.all(self.g > 1) else numpy.pi) - signed
         return self.radius_out * numpy.cos(phi), self.radius_out * numpy.sin(phi)
 
     def rows(self) -> list[tuple[str, str, Any, float | None, str]]:

@@ -175,7 +175,8 @@ def _transmission(section: Section, item: Any) -> None:
     fn = sympy.Function("g")
     section.relation(eq(fn(v), g), "Eq. 1.1", f"transmission function of {pair_name(item)}, "
                      "signed (negative for an external pair)")
-    for order, d in enumerate(field(item, "derivatives", default=()) or (), 1):
+    # the derivatives of the g printed above: the signed ones where g is signed
+    for order, d in enumerate(field(item, "signed_derivatives", "derivatives", default=()) or (), 1):
         section.relation(eq(sympy.Function("g" + "'" * order)(v), d), "Table 1.1")
     f = field(item, "f")
     if isinstance(f, sympy.Basic):
