@@ -368,3 +368,37 @@ def test_a_noncircular_mesh_without_teeth_or_g_is_an_error() -> None:
     text = TOOTHED.format(za=20, zb=40, g="1").replace("(teeth = 20)", "(noncircular)").replace("  g(v) = 1", "")
     (d,) = [d for d in compile_text(text).diagnostics if d.code == "mesh-needs-transmission"]
     assert "`a` no teeth" in d.message and "`mesh a -- b g(v) = 1 + 0.3*cos(v)`" in d.help
+
+
+def test_a_g_that_dips_below_zero_between_the_samples_crosses_the_axis():
+    """g = 1 + 100001/100000 cos(v - 1/200): by hand its least value is 1 - 1.00001 = -1e-5, at
+    v = pi + 1/200 (180.29 deg), between the degree samples of the centrodes; so is
+    2 cos^2(v/2), which touches 0 at v = pi: the pitch point runs through the input's axis."""
+    _, dipping = pair(1 + R(100001, 100000) * sympy.cos(V - R(1, 200)))
+    (d,) = [d for d in dipping if d.code == "centrode-crosses-axis"]
+    assert d.label.startswith("g(v) reaches -1e-05")
+    _, touching = pair(2 * sympy.cos(V / 2) ** 2)
+    assert "centrode-crosses-axis" in {d.code for d in touching}
+
+
+@pytest.mark.parametrize("g,winds", [
+    (2 + R(1, 5) * sympy.cos(V), True),          # mean 2, but g(v + pi) = 2 - cos(v)/5
+    (R(3, 2) + R(1, 5) * sympy.cos(V), True),    # 3/2: g must repeat every 4 pi/3
+    (2 + R(1, 10) * sympy.cos(2 * V), False),    # repeats every half turn: one closed curve
+    (1 + R(3, 10) * sympy.cos(V), False),        # one output turn a turn: nothing to repeat
+])
+def test_an_output_curve_that_winds_round_its_axis_twice_is_refused(g, winds):
+    """The output turns p/q times an input turn; its radius at output angle phi and phi + 2 pi
+    must agree, i.e. g(v + 2 pi q/p) = g(v) (by hand for each g above)."""
+    _, found = pair(g)
+    assert ("centrode-winds" in {d.code for d in found}) is winds
+
+
+def test_a_g_written_signed_is_the_same_pair():
+    """-(1 + 3/10 cos v) is Eq. 1.1's signed g of the external pair 1 + 3/10 cos v: the same
+    centrodes and output angle (it was refused as crossing the axis)."""
+    (signed,), problems = pair(-(1 + R(3, 10) * sympy.cos(V)))
+    (plain,), _ = pair(1 + R(3, 10) * sympy.cos(V))
+    assert problems == []
+    assert signed.g == plain.g and signed.signed_g == plain.signed_g
+    assert numpy.allclose(signed.centrodes.radius_in, plain.centrodes.radius_in, rtol=1e-12)

@@ -190,19 +190,28 @@ def check_centrodes(result, gear_kinds: dict[str, GearKind] | None = None) -> li
     span = result.mesh.transmission.span
     out: list[Diagnostic] = []
     g = c.g
-    bad = ~numpy.isfinite(g) | (g <= 0)
+    low = _least(result.g, c.v)   # between the samples too: g may dip below 0 within a degree
+    touch = 1e-9 * float(numpy.nanmax(numpy.abs(g))) if numpy.isfinite(g).any() else 0.0
+    if low is not None and low[0] <= touch < float(numpy.nanmin(g)):
+        g = g.copy()
+        g[int(numpy.argmin(numpy.abs(c.v - low[1])))] = low[0]
+    bad = ~numpy.isfinite(g) | (g <= touch)   # touching 0 is through the axis too
     if c.internal:
         bad |= (g >= 1) if numpy.mean(g < 1) >= 0.5 else (g <= 1)
     if bad.any():
         at = float(numpy.degrees(c.v[numpy.argmax(bad)]))
-        where = "its own axis" if numpy.nanmin(g) <= 0 else "infinity"
+        where = "its own axis" if numpy.nanmin(g) <= touch else "infinity"
         out.append(error(
             "centrode-crosses-axis",
             f"the centrodes of `{result.name}` leave the line between the axes at v = {at:.4g} deg",
-            span, label=f"g(v) reaches {float(numpy.nanmin(g) if numpy.nanmin(g) <= 0 else numpy.nanmax(g)):.4g}",
+            span, label=f"g(v) reaches {float(numpy.nanmin(g) if numpy.nanmin(g) <= touch else numpy.nanmax(g)):.4g}",
             notes=(f"the pitch point u_pi = E g_s/(g_s - 1) (Eq. 1.5) passes {where}: a gear would have "
                    f"to cross the other's axis",),
             help="keep g(v) positive everywhere" + (" and on one side of 1" if c.internal else "")))
+        return out
+    winding = _winds(result)
+    if winding is not None:
+        out.append(winding)
         return out
     e = c.center_distance
     if e <= 0:
@@ -234,3 +243,57 @@ def check_centrodes(result, gear_kinds: dict[str, GearKind] | None = None) -> li
                        "a concave pitch curve needs a cutter smaller than its radius",),
                 help="reduce the amplitude of g(v) (its kinematic acceleration g') or raise its mean"))
     return out
+
+
+def _least(g: sympy.Expr, v: "numpy.ndarray") -> tuple[float, float] | None:
+    """(least g, where) over a turn, sampled 64 times finer than the centrodes and refined by
+    golden sections about the least sample; None where g cannot be sampled."""
+    import numpy
+    fn = numpy_function(g)
+    grid = numpy.linspace(0.0, 2 * numpy.pi, 64 * max(len(v), 360) + 1)
+    with numpy.errstate(all="ignore"):
+        values = numpy.broadcast_to(numpy.asarray(fn(grid), dtype=float), grid.shape)
+    if not numpy.all(numpy.isfinite(values)):
+        return None
+    i = int(numpy.argmin(values))
+    a, b = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    ratio = (5 ** 0.5 - 1) / 2
+    for _ in range(60):
+        c, d = b - ratio * (b - a), a + ratio * (b - a)
+        if float(fn(c)) < float(fn(d)):
+            b = d
+        else:
+            a = c
+    x = (a + b) / 2
+    return min(float(fn(x)), float(values[i])), x
+
+
+def _winds(result) -> Diagnostic | None:
+    """An output that turns p/q times per input turn (the integral of g, seed §1.15) closes its
+    pitch curve after q input turns, but winds p times round its axis on the way: the curve is
+    one curve only if g repeats every 2 pi q/p of input (its radius at output angle phi and
+    phi + 2 pi the same). `centrode-winds` where it does not."""
+    import numpy
+    integral = result.integral
+    if integral is None or not integral.rational or not integral.ratio.is_Rational or integral.ratio.p < 2:
+        return None
+    p, q = int(integral.ratio.p), int(integral.ratio.q)
+    fn = numpy_function(result.g)
+    v = numpy.linspace(0.0, 2 * numpy.pi, 721)
+    with numpy.errstate(all="ignore"):
+        here = numpy.broadcast_to(numpy.asarray(fn(v), dtype=float), v.shape)
+        later = numpy.broadcast_to(numpy.asarray(fn(v + 2 * numpy.pi * q / p), dtype=float), v.shape)
+    gap = float(numpy.max(numpy.abs(later - here)))
+    if not numpy.isfinite(gap) or gap <= 1e-9 * float(numpy.max(numpy.abs(here))):
+        return None
+    turns = f"{p}" if q == 1 else f"{p}/{q}"
+    return error("centrode-winds",
+                 f"the output of `{result.name}` turns {turns} times a turn of the input, but g(v) does not "
+                 f"repeat every {'1/' + str(p) if q == 1 else f'{q}/{p}'} turn: its pitch curve winds {p} "
+                 f"times round its axis and crosses itself", result.mesh.transmission.span,
+                 label=f"g(v + 2 pi {q}/{p}) differs from g(v) by up to {gap:.3g}",
+                 notes=("the output's radius must be the same at output angle phi and phi + 2 pi, so g "
+                        f"must repeat after the input advance that turns the output once (2 pi {q}/{p})",),
+                 help=(f"build g(v) from cos({p}*v) and sin({p}*v) and their multiples, e.g. "
+                       f"`g(v) = {turns} + 1/10*cos({p}*v)`") if q == 1 else
+                      "make the mean of g over a turn a whole number or its inverse (1, 2, 1/2, ...)")

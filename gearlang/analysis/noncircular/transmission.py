@@ -331,6 +331,8 @@ def analyze_noncircular(train: Train, analysis: Any) -> tuple[list[NoncircularRe
             continue
         g = transmission_g(mesh)
         sg = signed(g, mesh.kind)
+        if sg is g and mesh.kind is not MeshKind.INTERNAL:   # written signed (negative): g is |g|
+            g = -g
         result = NoncircularResult(mesh, mesh.a, mesh.b, mesh.kind, g, sg, None)
         result.derivatives = derivatives(g)
         result.time_forms = time_based_forms(4)
