@@ -97,7 +97,12 @@ def centrode_figure(plt: Any, train: str, result: Any) -> Any:
     ax.set_ylabel(f"y ({unit})")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    ax.set_title(f"train `{train}`, pair `{result.name}`: centrodes at E = {e:.4g} {unit}", fontsize=10)
+    title = f"train `{train}`, pair `{result.name}`: centrodes at E = {e:.4g} {unit}"
+    integral = getattr(result, "integral", None)
+    needed = int(integral.ratio.q) if integral is not None and integral.rational and integral.ratio.is_Rational else 1
+    if needed > c.turns:   # the output closes after more input turns than are drawn
+        title += f"\n(the output's curve closes after {needed} input turns; {c.turns} are drawn)"
+    ax.set_title(title, fontsize=10)
     return fig
 
 

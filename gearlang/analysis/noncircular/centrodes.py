@@ -239,7 +239,8 @@ def check_centrodes(result, gear_kinds: dict[str, GearKind] | None = None) -> li
                 "centrode-concave",
                 f"the {label} centrode of `{result.name}` turns {shape} near v = {at:.4g} deg",
                 span, label=f"g'(v) = {g1_at:.4g} there",
-                notes=(f"least curvature {float(kappa.min()):.4g} per {'E' if c.unit_e else 'm'}; "
+                notes=(f"least curvature {float(kappa.min()) / (1 if c.unit_e else 1000):.4g} per "
+                       f"{'E' if c.unit_e else 'mm'} (the table's k min); "
                        "a concave pitch curve needs a cutter smaller than its radius",),
                 help="reduce the amplitude of g(v) (its kinematic acceleration g') or raise its mean"))
     return out
