@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from functools import lru_cache
+from typing import Iterable
 from lark import Lark, UnexpectedInput, UnexpectedToken
 
 from gearlang.diagnostics import Diagnostic, did_you_mean, error
@@ -28,14 +29,7 @@ def _misspelt_keyword(source: SourceFile, exc: UnexpectedInput, grammar: Lark) -
     token = getattr(exc, "token", None)
     if not isinstance(exc, UnexpectedToken) or token is None or token.type != "NAME":
         return None
-    keywords = []
-    for name in getattr(exc, "accepts", None) or getattr(exc, "expected", None) or ():
-        try:
-            pattern = grammar.get_terminal(name).pattern
-        except KeyError:
-            continue
-        if pattern.type == "str" and pattern.value.isidentifier():
-            keywords.append(pattern.value)
+    keywords = _keywords(grammar, getattr(exc, "accepts", None) or getattr(exc, "expected", None) or ())
     hint = did_you_mean(str(token), keywords)
     if hint is None:
         return None
@@ -165,12 +159,17 @@ def _statement_keywords(grammar: Lark) -> tuple[str, ...]:
         accepts = getattr(exc, "accepts", None) or getattr(exc, "allowed", None) or ()
     else:   # pragma: no cover - the probe never parses
         accepts = ()
+    return tuple(sorted(_keywords(grammar, accepts)))
+
+
+def _keywords(grammar: Lark, terminals: Iterable[str]) -> list[str]:
+    """The keywords among the parser's terminals: those that match one identifier."""
     out = []
-    for name in accepts:
+    for name in terminals:
         try:
             pattern = grammar.get_terminal(name).pattern
         except KeyError:
             continue
         if pattern.type == "str" and pattern.value.isidentifier():
             out.append(pattern.value)
-    return tuple(sorted(out))
+    return out
