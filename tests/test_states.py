@@ -387,3 +387,39 @@ def test_states_lists_a_combination_whose_one_freedom_holds_the_input() -> None:
     found = shift_combinations(compile_text(SIMPSON_BY_BODIES).model.trains[0])
     assert {frozenset(c.engaged): c.note == "the input is held" for c in found.rows} == expected
     assert sum(expected.values()) == 2 and len(expected) == 11
+
+
+HELD_LOCKS = """
+train box {
+    module 2mm
+    ground case
+    shaft input
+    gear sun (teeth = 30)
+    carrier arm
+    gear planet (teeth = 21) x 3
+    ring annulus (teeth = 72)
+    revolute input, sun, arm, annulus -> case
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- annulus
+    clutch C1 : input -- sun
+    brake B1 : annulus
+    states { low : C1, B1 }
+    analyze { input input  output arm  states low }
+    analyze { input input  output sun  held arm  states low }
+}
+"""
+
+
+def test_a_state_locked_by_the_blocks_held_member_says_so() -> None:
+    """By hand: with C1 (input = sun) and B1 (annulus still) one freedom is left, the
+    sun driving the arm at 30/102; holding the arm as well leaves none. The first block
+    gets its ratio; the second's lock is blamed on its `held arm`, not on the state, and
+    its help asks for what the first block does."""
+    result = analyze(HELD_LOCKS)
+    (lock,) = [d for d in result.diagnostics if d.code == "state-locks-train"]
+    assert "with `arm` held" in lock.message
+    assert any("leaves 1 freedom" in note for note in lock.notes)
+    assert "held arm" in (lock.help or "") and "holds nothing" in (lock.help or "")
+    (ratio,) = [r for r in result.trains[0].ratios if r.output == "arm"]
+    assert ratio.g == sympy.Rational(30, 102)

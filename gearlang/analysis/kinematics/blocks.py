@@ -97,10 +97,18 @@ def state_verdict(engine: Engine, state: State, input: str | None, outputs: tupl
     locks_help = "engage fewer elements: a state must leave the train exactly one freedom"
     free_help = "engage another clutch or brake so that one input drives the output"
     if mobility == 0:
+        loose = _mobility(engine, state, ()) if held else 0
+        if loose:   # the block's held members take the last freedom, not the state
+            names = ", ".join(held)
+            locks_help = (f"hold fewer members in this block (`held {names}`), or ask about "
+                          f"state `{state.name}` in a block that holds nothing")
+            where = dict(where, notes=(f"without the block's held {names}, state `{state.name}` leaves "
+                                       f"{loose} freedom{'s' if loose != 1 else ''}",))
         return (StateResult(state.name, state.engaged, 0, None, state.span, input,
                             outputs[0] if outputs else None, held, index, "locks"), [],
                 [dg.error("state-locks-train",
-                          f"state `{state.name}` locks the train: nothing can turn",
+                          f"state `{state.name}` locks the train"
+                          + (f" with `{', '.join(held)}` held" if loose else "") + ": nothing can turn",
                           state.span, help=locks_help, **where)])
     if not state.engaged and mobility > 1:  # a neutral (`neutral :`): the output is free by design
         return (StateResult(state.name, state.engaged, mobility, None, state.span, input,
