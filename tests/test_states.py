@@ -423,3 +423,45 @@ def test_a_state_locked_by_the_blocks_held_member_says_so() -> None:
     assert "held arm" in (lock.help or "") and "holds nothing" in (lock.help or "")
     (ratio,) = [r for r in result.trains[0].ratios if r.output == "arm"]
     assert ratio.g == sympy.Rational(30, 102)
+
+
+SPLIT = """
+train box {
+    module 2mm
+    ground case
+    gear sun (teeth = 30)
+    carrier arm
+    gear planet (teeth = 21) x 3
+    ring annulus (teeth = 72)
+    revolute sun, arm, annulus -> case
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- annulus
+    clutch C1 : sun -- arm
+    brake B1 : annulus
+    states { split :   locked : C1   braked : B1 }
+    analyze { inputs sun, annulus  output arm  states STATES  drive sun = 100rpm  drive annulus = 10rpm }
+}
+"""
+
+
+def test_a_block_of_two_inputs_is_judged_in_each_of_its_states() -> None:
+    """Two inputs need two freedoms: `split` (nothing engaged) leaves them, and the arm
+    turns at (N_s w_s + N_r w_r)/(N_s + N_r) = (30*100 + 72*10)/102 = 620/17 rpm (Eq. 1.23c
+    by hand); `locked` and `braked` leave one, so they cannot take both inputs. No state
+    reads as one that no block asks about."""
+    from gearlang.report import report
+
+    result = analyze(SPLIT.replace("STATES", "split"))
+    assert not [d for d in result.diagnostics if d.severity.value == "error"]
+    (split,) = [s for s in result.trains[0].states if s.block == 1]
+    assert (split.inputs, split.verdict, split.mobility, split.ratio) == (("sun", "annulus"), "inputs", 2, None)
+    (arm,) = [m for m in result.trains[0].motions if m.body == "arm"]
+    assert arm.speed * 30 / sympy.pi == sympy.Rational(620, 17)
+    text = report(result, "md", "split.gear")
+    assert "`sun` + `annulus` -> `arm`" in text and "follows `sun`, `annulus` together" in text
+    assert "State `split`: no `analyze` block" not in text
+    locked = analyze(SPLIT.replace("STATES", "all"))
+    errors = sorted(d.message for d in locked.diagnostics if d.code == "over-constrained")
+    assert errors == [f"state `{s}` leaves 1 freedom, but the block drives 2 inputs (`sun`, `annulus`)"
+                      for s in ("braked", "locked")]

@@ -238,8 +238,11 @@ class StateResult:
     """The 1-based index of the `analyze` block that asked about this state, or None."""
     verdict: str = ""
     """"ratio" (the output follows the input), "locks" (the input, or everything, cannot
-    turn), "free" (the output does not follow the input alone), or "" when no input and
-    output were known (judged on the mobility alone)."""
+    turn), "free" (the output does not follow the input alone), "inputs" (a block of several
+    inputs, as many as the state's freedoms: the output follows them together), or "" when
+    no input and output were known (judged on the mobility alone)."""
+    inputs: tuple[str, ...] = ()
+    """A block of several inputs: all of them (`input` is None then)."""
 
 
 @dataclass(frozen=True, slots=True)

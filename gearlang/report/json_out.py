@@ -61,6 +61,7 @@ def state_json(s: Any) -> dict[str, Any]:
     """A state's verdict for one block's question (its input, output and held members)."""
     return {"name": s.name, "engaged": list(s.engaged), "mobility": s.mobility,
             "block": s.block, "input": s.input, "output": s.output, "held": list(s.held),
+            **({"inputs": list(s.inputs)} if s.inputs else {}),
             "g": value(s.ratio.g_symbolic, s.ratio.g) if s.ratio else None,
             "i": value(s.ratio.i_symbolic, s.ratio.i) if s.ratio else None}
 

@@ -35,6 +35,13 @@ def block_ratios(engine: Engine, block: Analysis, index: int, mobility: int
     ratios: list[Ratio] = []
     verdicts: list[StateResult] = []
     diagnostics: list[dg.Diagnostic] = []
+    if len(block.inputs) > 1 and block.outputs and train.states_of(block):
+        for name in train.states_of(block):
+            state = next((st for st in train.states if st.name == name), None)
+            verdict, diags = _inputs_verdict(engine, state, block, index) if state else (None, [])
+            verdicts.extend([verdict] if verdict else [])
+            diagnostics.extend(diags)
+        return ratios, verdicts, diagnostics
     if len(block.inputs) != 1:
         if len(block.inputs) > 1 and block.outputs and mobility < len(block.inputs) \
                 and not block.held:
@@ -83,6 +90,34 @@ def _engages(engine: Engine, state: State) -> dict:
     return {"label": f"engages {', '.join(f'`{e}`' for e in state.engaged) or 'nothing'}",
             "labels": [dg.Label(elements[e].span, f"`{e}` engaged")
                        for e in state.engaged if e in elements]}
+
+
+def _inputs_verdict(engine: Engine, state: State, block: Analysis, index: int
+                    ) -> tuple[StateResult | None, list[dg.Diagnostic]]:
+    """A state asked about by a block of k inputs: it must leave k freedoms (the output then
+    follows the inputs together, as in a power-split box); fewer cannot take every input
+    (`over-constrained`), more leave the output free (`state-leaves-freedom`)."""
+    mobility = _mobility(engine, state, block.held)
+    if mobility is None:
+        return None, []
+    k, output = len(block.inputs), block.outputs[0]
+    verdict = "inputs" if mobility == k else "locks" if mobility < k else "free"
+    result = StateResult(state.name, state.engaged, mobility, None, state.span, None, output,
+                         block.held, index, verdict, tuple(block.inputs))
+    where, given = _engages(engine, state), ", ".join(f"`{i}`" for i in block.inputs)
+    freedoms = f"{mobility} freedom{'s' if mobility != 1 else ''}"
+    if verdict == "locks":
+        return result, [dg.error(
+            "over-constrained", f"state `{state.name}` leaves {freedoms}, but the block drives "
+            f"{k} inputs ({given})", state.span,
+            help=f"drive {mobility or 'no'} input{'s' if mobility != 1 else ''} in this state, or engage fewer elements",
+            **where)]
+    if verdict == "free":
+        return result, [dg.warning(
+            "state-leaves-freedom", f"state `{state.name}` leaves {freedoms}: the {k} inputs "
+            f"({given}) do not fix `{output}`", state.span,
+            help="engage another clutch or brake, or drive another input", label=where["label"])]
+    return result, []
 
 
 def state_verdict(engine: Engine, state: State, input: str | None, outputs: tuple[str, ...],

@@ -183,7 +183,16 @@ def states_section(ta: TrainAnalysis) -> Section:
         if st.ratio is not None:
             continue
         where = f"State {code(st.name)}{_block(ta, st.block)}"
-        if st.mobility < 1:
+        if st.inputs:
+            section.prose(f"{where}: " + {
+                "inputs": f"{code(st.output)} follows {names(st.inputs)} together (mobility "
+                          f"{st.mobility}, one input per freedom): no single ratio; `drive` "
+                          f"lines on the inputs give every speed.",
+                "locks": f"mobility {st.mobility}, fewer freedoms than the inputs "
+                         f"{names(st.inputs)}: no ratio.",
+                "free": f"mobility {st.mobility}: the inputs {names(st.inputs)} do not fix "
+                        f"{code(st.output)}: no ratio."}[st.verdict])
+        elif st.mobility < 1:
             section.prose(f"{where} locks the train (mobility {st.mobility}): no ratio.")
         elif getattr(st, "verdict", "") == "locks":
             section.prose(f"{where} leaves {code(st.input)} nothing to turn: no ratio.")
@@ -204,12 +213,13 @@ def _block(ta: TrainAnalysis, index: int | None) -> str:
 
 def _question(ta: TrainAnalysis, st: StateResult) -> str:
     """The path a state's ratio is about: input -> output, held members, asking block."""
-    if st.input is None and st.ratio is None:
+    if st.input is None and st.ratio is None and not st.inputs:
         return "-"
     r = st.ratio
     input, output = (r.input, r.output) if r else (st.input, st.output)
     held = f", {names(st.held)} held" if st.held else ""
-    return f"{code(input)} -> {code(output)}{held}{_block(ta, st.block)}"
+    given = " + ".join(code(i) for i in st.inputs) if st.inputs else code(input)
+    return f"{given} -> {code(output)}{held}{_block(ta, st.block)}"
 
 
 def _body(ta: TrainAnalysis, name: str) -> str:
