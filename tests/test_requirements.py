@@ -350,3 +350,61 @@ def test_an_unavailable_contact_ratio_says_why() -> None:
     (found,) = [d for d in analyze_compilation(compile_text(text, "r.gear")).diagnostics
                 if d.code == "requirement-unavailable"]
     assert "depend on Z1, Z2" in found.message and "module" not in found.message
+
+
+RACK_RATIO = """
+train drive {
+    module 2mm
+    face_width 20mm
+    ground frame
+    gear pinion (teeth = 18)
+    rack bar (teeth = 10)
+    revolute pinion -> frame
+    prismatic bar -> frame
+    mesh pinion -- bar
+    analyze { input pinion output bar }
+    require REQUIREMENT
+}
+"""
+
+
+@pytest.mark.parametrize("requirement, holds", [
+    ("ratio(pinion -> bar) == 18mm", True),           # g = v/w = r = m z / 2 = 18 mm (per rad)
+    ("ratio(pinion -> bar) == 1.8cm +- 0.001mm", True),
+    ("ratio(pinion -> bar) == 17mm", False),
+    ("ratio(bar -> pinion) == 1/18mm", True),         # the rack driving: w/v = 1/r
+    ("i(pinion -> bar) == 1/18mm", True),
+    ("i(bar -> pinion) == 18mm", True),
+])
+def test_a_pinion_and_rack_ratio_is_a_length(requirement: str, holds: bool) -> None:
+    """A pinion turning a rack moves it r per radian: its ratio is a length (or, the rack
+    driving, a length's inverse), compared with one and shown in mm; by hand r = 18 mm.
+    A bare number or the wrong kind is a unit-mismatch whose help is the right kind."""
+    result = analyze(RACK_RATIO.replace("REQUIREMENT", requirement))
+    (req,) = result.trains[0].requirements
+    assert req.satisfied is holds, req.detail
+    if not holds:
+        assert "measured 18 mm, required == 17 mm" in req.detail
+        assert req.to_json()["measured"]["exact"] == "18" and req.to_json()["unit"] == "mm"
+
+
+@pytest.mark.parametrize("requirement, hint", [("ratio(pinion -> bar) == 18", "`18mm`"),
+                                               ("i(pinion -> bar) == 18mm", "`18/mm`")])
+def test_a_pinion_and_rack_ratio_against_the_wrong_kind_is_a_unit_mismatch(requirement: str, hint: str) -> None:
+    from gearlang.frontend import compile_text
+
+    compilation = compile_text(RACK_RATIO.replace("REQUIREMENT", requirement), "rack.gear")
+    (mismatch,) = [d for d in compilation.diagnostics if d.code == "unit-mismatch"]
+    assert hint in (mismatch.help or "")
+    fixed = RACK_RATIO.replace("REQUIREMENT", requirement.split("==")[0] + "== " + hint.strip("`"))
+    assert not compile_text(fixed, "rack.gear").diagnostics.has_errors
+
+
+def test_a_rack_is_never_undercut() -> None:
+    """Undercut is the generating rack cutting into a gear's flanks (z < z_min); a rack's
+    flanks are straight and its tooth count is its length, so only the pinion can warn:
+    18 teeth at 20 deg (z_min = 17.1) does not, and no rack length does."""
+    for teeth in (3, 10, 50):
+        result = analyze(RACK_RATIO.replace("REQUIREMENT", "ratio(pinion -> bar) == 18mm")
+                         .replace("teeth = 10", f"teeth = {teeth}"))
+        assert not [d for d in result.diagnostics if d.code == "undercut"], teeth

@@ -68,7 +68,7 @@ class RequirementResult:
     """The component instance a requirement written in a component is about (`front`)."""
 
     def to_json(self) -> dict[str, object]:
-        scale = 1000 if self.unit == "m" else 1
+        scale = {"m": sympy.Integer(1000), "1/m": sympy.Rational(1, 1000)}.get(self.unit, 1)
 
         def fmt(x: Any) -> object:
             if x is None or isinstance(x, bool):
@@ -79,7 +79,7 @@ class RequirementResult:
                 "bound": fmt(self.bound), "op": self.op, "tolerance": fmt(self.tolerance),
                 "satisfied": self.satisfied, "detail": self.detail}
         if self.unit:
-            data["unit"] = "mm" if self.unit == "m" else self.unit
+            data["unit"] = {"m": "mm", "1/m": "/mm"}.get(self.unit, self.unit)
         if self.instance:
             data["instance"] = self.instance
         return data
@@ -97,18 +97,30 @@ class RequirementResult:
 
 SHOWN: dict[str, tuple[Expr, str]] = {"m": (sympy.Integer(1000), "mm"), "rad/s": (30 / sympy.pi, "rpm"),
                                       "N*m": (sympy.Integer(1), "N*m"), "W": (sympy.Integer(1), "W"),
-                                      "m/s": (sympy.Integer(1), "m/s"), "N": (sympy.Integer(1), "N")}
+                                      "m/s": (sympy.Integer(1), "m/s"), "N": (sympy.Integer(1), "N"),
+                                      "1/m": (sympy.Rational(1, 1000), "/mm")}
 """SI unit of a measure -> (factor, unit) the text reports show it in."""
 UNIT_OF_MEASURE = {"center_distance": "m", "speed": "rad/s", "torque": "N*m", "power": "W"}
 
 
+def _slides(train: Any, name: str) -> bool:
+    """Whether member `name` is a rack's body (it slides: m/s, N)."""
+    body = train.bodies.get(train.body_of(name)) if name in train.bodies or name in train.gears else None
+    return body is not None and any(train.gears[g].kind.value == "rack" for g in body.gears)
+
+
 def _unit(train: Any, measure: Measure) -> str:
-    """The measure's SI unit; a rack's speed is m/s and its load N (it slides)."""
+    """The measure's SI unit; a rack's speed is m/s and its load N (it slides). A pinion
+    and rack's ratio g = v/w is a length (m per rad) when the output slides, 1/m when the
+    input does, and i = 1/g the other way round; any other ratio is a number ("")."""
+    if measure.function in ("ratio", "g", "reduction", "i"):
+        slides = [_slides(train, a) for a in measure.args[:2]]
+        if len(slides) < 2 or slides[0] == slides[1]:
+            return ""
+        return "m" if slides[1] == (measure.function in ("ratio", "g")) else "1/m"
     unit = UNIT_OF_MEASURE[measure.function]
     name = measure.args[0] if measure.args else ""
-    body = train.bodies.get(train.body_of(name)) if name in train.bodies or name in train.gears else None
-    rack = body is not None and any(train.gears[g].kind.value == "rack" for g in body.gears)
-    return {"rad/s": "m/s", "N*m": "N"}.get(unit, unit) if rack else unit
+    return {"rad/s": "m/s", "N*m": "N"}.get(unit, unit) if _slides(train, name) else unit
 
 
 # ---------------------------------------------------------------- evaluation
@@ -224,8 +236,9 @@ def _compare(requirement: Requirement, train: Train, analysis: Any) -> tuple[Req
     if tolerance is not None and getattr(requirement, "relative", False):
         bound += f" ({float(share * 100):g}%)"
     detail = f"measured {_number(left)}, required {bound}"
-    unit = next((_unit(train, side) for side in (requirement.left, requirement.right)
-                 if isinstance(side, Measure) and side.function in UNIT_OF_MEASURE), "")
+    unit = next((u for side in (requirement.left, requirement.right)
+                 if isinstance(side, Measure) and side.function in (*UNIT_OF_MEASURE, "ratio", "g", "reduction", "i")
+                 for u in [_unit(train, side)] if u), "")
     if unit and left.is_number and right.is_number:   # in mm or rpm, as the spec writes them
         factor, shown = SHOWN[unit]
         detail = (f"measured {float(left * factor):.6g} {shown}, required {op} {float(right * factor):.6g} {shown}"

@@ -26,7 +26,7 @@ MEASURE_OPTIONS: dict[str, tuple[str, ...]] = {
 }
 """The named options each measure reads (gearlang.analysis.measures); the others take none."""
 _UNIT_OF = {"length": "mm", "speed": "rpm", "torque": "N*m", "power": "W", "angle": "deg",
-            "linear_speed": "m/s", "force": "N", "count": ""}
+            "linear_speed": "m/s", "force": "N", "inverse_length": "/mm", "count": ""}
 
 
 class RequirementBuilder:
@@ -75,6 +75,12 @@ class RequirementBuilder:
                              self.ctx.prefix, self.ctx.origin, relative=s.relative)
 
     def _kind(self, node: ast.Expr, side: m.Measure | sympy.Expr) -> str:
+        if isinstance(side, m.Measure) and side.function in ("ratio", "g", "reduction", "i") \
+                and len(side.args) >= 2 and (side.args[0] in self._racks) != (side.args[1] in self._racks):
+            # a pinion driving a rack: g = v/w is a length (m per rad, the pitch radius),
+            # its inverse a length's inverse; i = 1/g the other way round
+            out_slides = side.args[1] in self._racks
+            return "length" if out_slides == (side.function in ("ratio", "g")) else "inverse_length"
         if isinstance(side, m.Measure):
             if side.args and side.args[0] in self._racks:   # a rack slides: m/s under N
                 return {"speed": "linear_speed", "torque": "force"}.get(side.function) or \
@@ -160,6 +166,7 @@ class RequirementBuilder:
                     return None
                 if isinstance(arg, ast.ArgPath):
                     args.extend([a.body, b.body])  # type: ignore[list-item]
+                    self._racks.update(x.body for x in (a, b) if x.body_kind == "rack")  # type: ignore[misc]
                 else:
                     args.extend([a.qualified, b.qualified])
             elif isinstance(arg, ast.ArgNamed):

@@ -56,12 +56,19 @@ def requirements(b: Builder, queries: list[oracle.Query] | None = None) -> list[
     lines = [f"require mobility == {oracle.Config(b.desc).mobility}"]
     if b.desc.free:
         return lines
+    # a pinion driving a rack: g = v/w is a length (m per rad), the other way a length's
+    # inverse (docs/language.md, the rack's sense); between two racks or two gears a number
+    racks = {name for mesh in b.desc.meshes if mesh.kind == "rack"
+             for name in (mesh.b, b.desc.gears[mesh.b].body)}
     for q in queries if queries is not None else b.desc.queries[:3]:
         g = oracle.query(b.desc, q)
         if isinstance(g, Fraction):
             held = f", held = [{', '.join(q.held)}]" if q.held else ""
             state = f", state = {q.state}" if q.state else ""
-            lines.append(f"require ratio({q.input} -> {q.output}{held}{state}) == {frac_text(g)}")
+            value = frac_text(g)
+            if (q.input in racks) != (q.output in racks):
+                value = f"({value}) * 1m" if q.output in racks else f"({value}) / 1m"
+            lines.append(f"require ratio({q.input} -> {q.output}{held}{state}) == {value}")
     return lines
 
 

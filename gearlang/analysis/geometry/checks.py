@@ -24,7 +24,7 @@ from gearlang.analysis.geometry.reverted import shift_help, stated_twice, too_cl
 from gearlang.analysis.geometry.tooth import signed_spiral
 from gearlang.exact import as_expr
 from gearlang.diagnostics import Diagnostic, Label, error, note, warning
-from gearlang.model import Gear, MeshKind, Train
+from gearlang.model import Gear, GearKind, MeshKind, Train
 from gearlang.source import Span
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
@@ -146,11 +146,12 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
 def _undercut(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
     """z < z_min = 2 (h_FfP* - x) cos(beta) / sin^2 a_t (17.097 at 20 deg, ISO 53),
     compared exactly; a bevel gear by its virtual teeth z_v = z / cos(delta) (Tredgold's
-    back-cone spur gear, seed Fig. 1.29), which is what its generating rack cuts."""
+    back-cone spur gear, seed Fig. 1.29), which is what its generating rack cuts. A rack is
+    never undercut: its flanks are straight, and its `teeth` count its length."""
     virtual = pair.data.get("virtual_teeth") or {}
     for gear in (g1, g2):
         t = pair.tooth.get(gear.name)
-        if t is None or t.internal or not is_num(t.teeth, t.x, t.alpha_t):
+        if t is None or t.internal or gear.kind is GearKind.RACK or not is_num(t.teeth, t.x, t.alpha_t):
             continue
         z = virtual.get(gear.name, t.teeth)
         cut = replace(t, teeth=z) if gear.name in virtual else t
