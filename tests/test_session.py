@@ -148,3 +148,64 @@ def test_an_import_that_is_only_an_unsaved_buffer_resolves(tmp_path) -> None:
     assert [d.code for d in session.analyze(str(main)).diagnostics] == []
     session.update(str(lib), None)   # closed unsaved: gone
     assert "import-not-found" in [d.code for d in session.analyze(str(main)).diagnostics]
+
+
+def test_a_file_that_fails_to_parse_is_diagnosed_at_its_current_line(tmp_path: Path) -> None:
+    """An edit that keeps a syntax error at the same offset but on another line (a newline
+    fewer above it), in the file or in a file it imports, moves the diagnostic: the session
+    says what a fresh compile says, pointing into the current text."""
+    from gearlang.frontend import compile_any
+
+    session = Session()
+    spec = tmp_path / "a.gear"
+    before = "train t {\n\n    gear a (teeth = , module = 1mm)\n}\n"
+    after = "train t { \n    gear a (teeth = , module = 1mm)\n}\n"
+    assert before.index(", module") == after.index(", module")
+    spec.write_text(before)
+    assert [d.span.line for d in session.check(str(spec))] == [3]
+    spec.write_text(after)
+    (found,) = session.check(str(spec))
+    (fresh,) = compile_any(str(spec)).diagnostics
+    assert (found.span.line, found.span.column) == (fresh.span.line, fresh.span.column) == (2, 21)
+    assert found.span.source.text == after
+    lib, main = tmp_path / "lib.gear", tmp_path / "main.gear"
+    main.write_text("import lib\ntrain m { ground g }\n")
+    lib.write_text('// x\n\nparam N = , "n"\n')
+    assert [d.span.line for d in session.check(str(main))] == [3]
+    lib.write_text('// x \nparam N = , "n"\n')
+    (found,) = session.check(str(main))
+    (fresh,) = compile_any(str(main)).diagnostics
+    assert found.span.file.endswith("lib.gear") and found.span.line == fresh.span.line == 2
+
+
+def test_an_import_help_follows_the_folder(tmp_path: Path) -> None:
+    """A misspelt import's did-you-mean comes from the folder's files: one added since the
+    last check is offered, as a fresh compile offers it."""
+    from gearlang.frontend import compile_any
+
+    session = Session()
+    main = tmp_path / "main.gear"
+    main.write_text("import gears_lib\ntrain t { ground g }\n")
+    (first,) = [d for d in session.check(str(main)) if d.code == "import-not-found"]
+    assert "did you mean" not in (first.help or "")
+    (tmp_path / "gear_lib.gear").write_text('param N = 20 "n"\n')
+    (found,) = [d for d in session.check(str(main)) if d.code == "import-not-found"]
+    (fresh,) = [d for d in compile_any(str(main)).diagnostics if d.code == "import-not-found"]
+    assert found.help == fresh.help and "`import gear_lib`" in (found.help or "")
+
+
+def test_a_requirement_is_quoted_as_now_written() -> None:
+    """A space or a comment inside a requirement changes no model, but the messages and the
+    report quote the requirement's words: the session quotes the current ones."""
+    from gearlang.analysis.api import analyze
+    spec = ("train t {\n module 1mm\n ground f\n gear a (teeth = 20)\n gear b (teeth = 40)\n"
+            " revolute a, b -> f\n mesh a -- b\n analyze { input a  output b }\n"
+            " require ratio(a -> b) == 1/3\n}\n")
+    session = Session()
+    session.analyze(spec)
+    for edited in (spec.replace("ratio(", "ratio ("), spec.replace("== 1/3", "== /* g */ 1/3")):
+        result = session.analyze(edited)
+        (failed,) = [d for d in result.diagnostics if d.code == "requirement-failed"]
+        (fresh,) = [d for d in analyze(edited).diagnostics if d.code == "requirement-failed"]
+        assert failed.message == fresh.message
+        assert result.trains[0].requirements[0].text == analyze(edited).trains[0].requirements[0].text

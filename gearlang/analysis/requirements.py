@@ -125,7 +125,8 @@ def _unit(train: Any, measure: Measure) -> str:
 
 # ---------------------------------------------------------------- evaluation
 
-def _text(requirement: Requirement) -> str:
+def requirement_text(requirement: Requirement) -> str:
+    """The requirement as reports and messages quote it: its own words, spaced once."""
     text = requirement.span.text.strip() if requirement.span is not None else ""
     if text.startswith("require"):
         text = text[len("require"):].strip()
@@ -208,7 +209,7 @@ def _number(value: Expr) -> str:
 
 
 def _compare(requirement: Requirement, train: Train, analysis: Any) -> tuple[RequirementResult | None, list[Diagnostic]]:
-    text = _text(requirement)
+    text = requirement_text(requirement)
     try:
         left = _value(requirement.left, train, analysis)
         right = _value(requirement.right, train, analysis)
@@ -307,7 +308,7 @@ def _undercut(train: Train, analysis: Any, names: tuple[str, ...]) -> tuple[bool
 
 def _check(requirement: Requirement, train: Train, analysis: Any) -> tuple[RequirementResult | None, list[Diagnostic]]:
     name = requirement.check or ""
-    text = _text(requirement)
+    text = requirement_text(requirement)
     if name not in CHECKS:
         return None, [error("unknown-check", f"there is no check `{name}`", requirement.span,
                             label="not a known check",

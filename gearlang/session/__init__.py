@@ -20,6 +20,7 @@ another program is seen at once. Unsaved buffers are given with `update(uri, tex
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import threading
 from collections import OrderedDict
@@ -30,6 +31,7 @@ from urllib.parse import unquote, urlparse
 
 from gearlang.analysis.api import analyze_model, analyze_train
 from gearlang.analysis.deadline import TrainBudget
+from gearlang.analysis.requirements import requirement_text
 from gearlang.analysis.result import AnalysisResult, TrainAnalysis
 from gearlang.diagnostics import Diagnostic, Diagnostics, GearlangError
 from gearlang.frontend import Compilation, compile_loaded, looks_like_text, search_paths
@@ -250,8 +252,11 @@ class Session:
             return AnalysisResult(None, [], list(compilation.diagnostics))
         chosen = [t for t in model.trains if compilation.train_ok(t.name)]
         try:
+            # the requirements' own words too: messages and reports quote them, and a space
+            # or a comment inside one changes the quote but not the model's shape
             content: Hashable | None = (self.include_paths, current(), shape(model),
-                                        tuple(t.name for t in chosen))
+                                        tuple(t.name for t in chosen),
+                                        tuple(requirement_text(r) for t in chosen for r in t.requirements))
         except Unmappable:   # a model part with no content key: no reuse, never a wrong one
             content = None
         sources = {f.source.path: f.source for f in files}
@@ -376,8 +381,11 @@ def _fingerprint(files: list[LoadedFile]) -> tuple:
 
 
 def _finding(d: Diagnostic) -> tuple:
-    """A loader diagnostic as a key: an import that fails, or stops failing, is a change."""
-    return (d.code, d.message, d.span.file if d.span else None, d.span.start if d.span else None)
+    """A loader diagnostic as a key: an import that fails, or stops failing, is a change,
+    and so is any change of what it shows (its line and column, help, notes, labels) or of
+    the text it points into (a file that fails to parse is in no LoadedFile)."""
+    return (json.dumps(d.to_json(), sort_keys=True), d.span.start if d.span else None,
+            digest(d.span.source.text) if d.span else None)
 
 
 def _reused(store: Any, key: Hashable | None, train: Train, texts: dict, sources: dict,
