@@ -1190,3 +1190,36 @@ def test_the_stated_backlash_is_in_the_json() -> None:
             "    gear b (teeth = 40)\n    revolute a, b -> frame\n    mesh a -- b\n}\n")
     (pair,) = analyze(text).train().pairs
     assert pair.to_json()["backlash"]["stated"] == pytest.approx(0.1, rel=1e-12)
+
+
+def test_a_centre_distance_for_backlash_is_real_or_none() -> None:
+    """E_j solves +/- 2 E (inv a' - inv a_w) = j with cos a' = a cos a_t / E (Eq. 1.13),
+    checked here in floats: an external 20/40 pair at module 2 (a = 60 mm) opened by
+    0.1 mm, and a 20/60 ring pulled in by 0.1 mm. A ring asked for more backlash than
+    pulling it in can open (E would drop below a cos a_t, where a' turns complex) has none,
+    and the harmonic example asked for 0.2 mm analyses without a failure of gearlang."""
+    import math
+
+    from gearlang.analysis.api import analyze
+    from gearlang.analysis.geometry import involute as inv_
+
+    alpha = math.radians(20)
+
+    def inv(x: float) -> float:
+        return math.tan(x) - x
+
+    for internal, a in ((False, 0.060), (True, 0.040)):
+        e = inv_.center_for_backlash(sympy.Rational(1, 10000), sympy.Rational(a), sympy.pi / 9,
+                                     sympy.Rational(a), sympy.pi / 9, internal)
+        e = float(e)
+        a_op = math.acos(a * math.cos(alpha) / e)
+        opened = 2 * e * (inv(a_op) - inv(alpha)) * (-1 if internal else 1)
+        assert math.isclose(opened, 1e-4, rel_tol=1e-9) and (e < a if internal else e > a)
+    assert inv_.center_for_backlash(sympy.Rational(5, 1000), sympy.Rational(4, 100), sympy.pi / 9,
+                                    sympy.Rational(4, 100), sympy.pi / 9, True) is None
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    text = (root / "examples" / "seed" / "harmonic.gear").read_text().replace("backlash = 0.005mm", "backlash = 0.2mm")
+    result = analyze(text)
+    assert not [d for d in result.diagnostics if d.code == "internal-error"]

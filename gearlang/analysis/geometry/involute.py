@@ -329,11 +329,12 @@ def backlash_from_center_change(zero_backlash_center: Expr, alpha_w: Expr, cente
 
 
 def center_for_backlash(backlash: Expr, zero_backlash_center: Expr, alpha_w: Expr,
-                        reference_center: Expr, alpha_t: Expr, internal: bool = False) -> Expr:
+                        reference_center: Expr, alpha_t: Expr, internal: bool = False) -> Expr | None:
     """The centre distance E with +/- 2 E (inv a' - inv a_w) = j_t, a' = acos(a cos a_t / E):
     Eq. 1.13's backlash, produced by pulling the axes apart (external) or closer (internal;
     see `backlash_from_center_change`). Newton from the first-order guess
-    a_w +/- j / (2 tan a_w)."""
+    a_w +/- j / (2 tan a_w); None where no real centre distance opens it (a ring pulled in
+    past a cos a_t = E, where the involutes end: a' would be complex)."""
     sign = -1 if internal else 1
     with mpmath.workdps(_DPS):
         base = mp(reference_center * sympy.cos(alpha_t))
@@ -345,7 +346,13 @@ def center_for_backlash(backlash: Expr, zero_backlash_center: Expr, alpha_w: Exp
             return sign * 2 * e * (mpmath.tan(a) - a - inv_w) - j
 
         start = mp(zero_backlash_center) + sign * j / (2 * mpmath.tan(mp(alpha_w)))
-        return sympy.Float(mpmath.nstr(mpmath.findroot(gap, start), _DPS), _DPS)
+        try:
+            root = mpmath.findroot(gap, start)
+        except (ValueError, ZeroDivisionError):   # no convergence: no such centre distance
+            return None
+        if isinstance(root, mpmath.mpc) or root < base:
+            return None
+        return sympy.Float(mpmath.nstr(root, _DPS), _DPS)
 
 
 @functools.lru_cache(maxsize=1024, typed=True)

@@ -167,13 +167,13 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
             pair.add("backlash_normal", "j_bt", "backlash along the line of action j_t cos a'", j_bt, "mm")
             pair.add("backlash_first_order", "j_t~", "first order 2 dE tan a_w", j_1, "mm")
     pair.data["zero_backlash"] = zero_backlash
-    if pair.mesh.backlash is not None and is_num(pair.mesh.backlash):   # with a given E: for the warning
+    opening = None if pair.mesh.backlash is None or not is_num(pair.mesh.backlash) else \
+        inv_.center_for_backlash(pair.mesh.backlash, zero_backlash, alpha_w, reference, t1.alpha_t, internal)
+    if opening is not None:   # none where no real centre distance opens it (a ring pulled in too far)
         pair.add("center_distance_for_backlash", "E_j",
                  "centre distance that opens the specified backlash: 2 E (inv a_w - inv a') = j" if internal else
                  "centre distance that opens the specified backlash: 2 E (inv a' - inv a_w) = j",
-                 inv_.center_for_backlash(pair.mesh.backlash, zero_backlash, alpha_w, reference, t1.alpha_t,
-                                          internal),
-                 "mm", "Eq. 1.13")
+                 opening, "mm", "Eq. 1.13")
     # tip shortening keeps the basic rack's clearance (KHK; ISO 21771 k m_n); a centre set
     # tighter than a_w jams (center-distance-too-small), so the tips are those made for a_w
     if not internal:
