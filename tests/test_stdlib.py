@@ -284,3 +284,23 @@ def test_an_analysis_error_inside_a_component_points_at_the_set_line_too() -> No
     assert "simple_planetary.gear" in str(d.span.file)
     (call,) = [label for label in d.labels if label.message == "in the component instance made here"]
     assert call.span.line == 5 and call.span.text.startswith("set ps = simple_planetary")
+
+
+def test_a_help_inside_a_stdlib_component_says_where_to_change_it(tmp_path) -> None:
+    """A 12-tooth sun (z_min 17.1 at 20 deg, by hand) warns `undercut` inside the stdlib's
+    simple_planetary, whose help names its text: a note says the user changes the `set`
+    line's arguments or a copy of the component. The same component copied into the user's
+    folder is theirs to edit: no such note."""
+    from gearlang.analysis.api import STDLIB_NOTE, analyze
+
+    spec = ("import std.tooth_systems.iso53\nimport {lib}\n\ntrain t {{\n    tooth_system iso53\n"
+            "    module 2mm\n    ground frame\n    set front = simple_planetary(sun = 12, ring = 48, planets = 3)\n"
+            "    analyze {{ input front.sun  output front.carrier  held front.ring }}\n}}\n")
+    main = tmp_path / "main.gear"
+    main.write_text(spec.format(lib="std.planetary.simple_planetary"))
+    (undercut,) = [d for d in analyze(str(main)).diagnostics if d.code == "undercut"]
+    assert STDLIB_NOTE in undercut.notes and "18 teeth" in (undercut.help or "")
+    (tmp_path / "simple_planetary.gear").write_text((STDLIB / "planetary" / "simple_planetary.gear").read_text())
+    main.write_text(spec.format(lib="simple_planetary"))
+    (undercut,) = [d for d in analyze(str(main)).diagnostics if d.code == "undercut"]
+    assert STDLIB_NOTE not in undercut.notes

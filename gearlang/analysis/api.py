@@ -124,8 +124,24 @@ def at_the_call(train: Train, diagnostics: list[dg.Diagnostic]) -> list[dg.Diagn
         origin = _origin(train, d) if d.span is not None and d.span.file != train.span.file else ()
         extra = tuple(dg.Label(span, "in the component instance made here") for span in origin
                       if not any(label.span == span for label in d.labels))
-        out.append(dataclasses.replace(d, labels=d.labels + extra) if extra else d)
+        notes = (STDLIB_NOTE,) if origin and d.help and _in_stdlib(d.span.file) else ()  # type: ignore[union-attr]
+        out.append(dataclasses.replace(d, labels=d.labels + extra, notes=d.notes + notes) if extra or notes else d)
     return out
+
+
+STDLIB_NOTE = ("the component is the standard library's: what the help names is its text, so change "
+               "the arguments of your `set` line, or copy the component's file into your folder, "
+               "import it from there and edit it")
+"""Said of a diagnostic with a help inside a stdlib component (its file is not the user's)."""
+
+
+def _in_stdlib(file: str) -> bool:
+    from gearlang._paths import stdlib_dir
+
+    try:
+        return Path(file).resolve().is_relative_to(stdlib_dir().resolve())
+    except OSError:
+        return False
 
 
 def _origin(train: Train, d: dg.Diagnostic) -> tuple:

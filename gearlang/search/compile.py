@@ -171,7 +171,7 @@ def compile_problem(train: Train, keep: int | None = None) -> Problem:
             continue  # named checks: the constraint atoms above, and the final analysis
         made = _requirement_atoms(requirement, train, analysis)
         if made is None:
-            open_requirements.append(req._text(requirement))
+            open_requirements.append(req.requirement_text(requirement))
         else:
             atoms += made
     symbols = set(space_symbols(space))
@@ -360,7 +360,7 @@ def _requirement_atoms(requirement: Requirement, train: Train, analysis: Any) ->
                "<": (tol - diff, True), "<=": (tol - diff, False),
                ">": (diff + tol, True), ">=": (diff + tol, False)}
     margin, strict = margins[op]
-    return [Atom("margin", margin, scale, strict, "require " + req._text(requirement))]
+    return [Atom("margin", margin, scale, strict, "require " + req.requirement_text(requirement))]
 
 
 def _objective(objective: Any, train: Train, analysis: Any) -> Objective:
