@@ -69,6 +69,12 @@ def to_mpf(value: sympy.Basic | float, digits: int = 40) -> mpmath.mpf:
         return mpmath.mpf(str(sympy.N(value, digits))) if exact is None else +exact
 
 
+def walked(value: sympy.Basic | float) -> mpmath.mpf | None:
+    """The value at 60 digits (WORKING_BITS), or None where sympy has to decide (see
+    to_float): for figures computed on in mpmath from exact inputs (inspection's balls)."""
+    return _walked(value)
+
+
 def _walked(value: sympy.Basic | float) -> mpmath.mpf | None:
     """The value at 60 digits, or None where sympy has to decide (see to_float)."""
     try:

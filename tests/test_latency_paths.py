@@ -131,3 +131,30 @@ def test_the_torques_linear_solve_is_sympys_solution() -> None:
     assert linear_values([a - t_in, a - 2 * t_in], [a]) is None        # inconsistent
     assert linear_values([2 * a + 3 * t_in, a - b], [a, b]) == {a: -sympy.Rational(3, 2) * t_in,
                                                                 b: -sympy.Rational(3, 2) * t_in}
+
+
+def test_the_balls_in_mpmath_are_the_exact_formulas_figures() -> None:
+    """inspection._balls_mp (mpmath at 60 digits from the exact inputs) against
+    _balls_exact (the sympy expressions and sympy.N at 40 digits) on seeded random gears,
+    spur and helical, external and internal: D_M and M_d agree to 1e-38 relative and give
+    the same printed float (None where either gives none)."""
+    import random
+
+    from gearlang.analysis.geometry import inspection
+    from gearlang.analysis.geometry import involute as inv_
+
+    rng = random.Random(11)
+    for _ in range(40):
+        alpha = rng.choice([sympy.pi / 9, sympy.Rational(29, 360) * sympy.pi])
+        beta = rng.choice([sympy.Integer(0), sympy.pi / 12, sympy.Rational(17, 180) * sympy.pi])
+        module = sympy.Rational(rng.choice([1, 2, 5]), 1000)
+        tooth = inv_.ToothGeometry(sympy.Integer(rng.randint(8, 120)), module, module / sympy.cos(beta),
+                                   alpha, inv_.transverse_pressure_angle(alpha, beta), beta,
+                                   sympy.Rational(rng.randint(-60, 80), 100), sympy.Integer(1),
+                                   sympy.Rational(5, 4), sympy.Rational(19, 50), rng.random() < 0.4)
+        exact, fast = inspection._balls_exact(tooth), inspection._balls_mp(tooth)
+        for e, f in zip(exact, fast):
+            assert (e is None) == (f is None)
+            if e is not None:
+                assert abs(e - f) <= abs(e) * sympy.Float("1e-38")
+                assert float(sympy.N(e * 1000, 30)) == float(sympy.N(f * 1000, 30))

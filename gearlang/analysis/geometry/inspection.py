@@ -22,6 +22,7 @@ import mpmath
 import sympy
 
 from gearlang.analysis.geometry.involute import ToothGeometry, inv, is_num, mp, solve_inv
+from gearlang.exact import WORKING_BITS, walked
 
 if TYPE_CHECKING:  # pragma: no cover
     from gearlang.model import Train
@@ -187,7 +188,15 @@ def _measurements(t: ToothGeometry) -> tuple[int | None, Expr | None, Expr | Non
 def _balls(t: ToothGeometry) -> tuple[Expr | None, Expr | None]:
     """(D_M, M_d), or (None, None) where no ball touches both flanks on their involutes:
     the circle d + 2 x m_n inside the base circle (a strongly negative shift) or the ball's
-    centre below it (a ring of few teeth and a large shift)."""
+    centre below it (a ring of few teeth and a large shift). `_balls_mp` evaluates the
+    formulas below in mpmath, as sympy.N would (building them in sympy took 5 ms a gear);
+    `_balls_exact` is the reference, and what a tooth with inputs it cannot walk takes."""
+    found = _balls_mp(t)
+    return _balls_exact(t) if found is None else found
+
+
+def _balls_exact(t: ToothGeometry) -> tuple[Expr | None, Expr | None]:
+    """`_balls` from the exact expressions (ideal_ball, dimension_over_balls) and sympy.N."""
     d_y = 2 * t.pitch_radius + 2 * t.x * t.module_n
     if float(sympy.N(d_y / (2 * t.base_radius), 30)) <= 1:
         return None, None
@@ -198,6 +207,45 @@ def _balls(t: ToothGeometry) -> tuple[Expr | None, Expr | None]:
         return ball, dimension_over_balls(t, ball)
     except ValueError:   # inv a_M <= 0: the ball's centre would sit inside the base circle
         return None, None
+
+
+def _balls_mp(t: ToothGeometry) -> tuple[Expr | None, Expr | None] | None:
+    """`_balls_exact`'s figures from the same formulas, evaluated at 60 digits from the
+    exact inputs and rounded where it rounds (D_M and M_d to 40 digits, inv a_M to 45);
+    None where an input needs sympy to evaluate it (exact.walked)."""
+    inputs = [walked(v) for v in (t.pitch_radius, t.base_radius, t.module_n, t.x, t.alpha_n,
+                                  t.alpha_t, t.beta, t.teeth)]
+    if any(v is None for v in inputs):
+        return None
+    r, r_b, m, x, a_n, a_t, beta, z = inputs
+    with mpmath.workprec(WORKING_BITS):
+        d_y, d_b = 2 * r + 2 * x * m, 2 * r_b
+        if float(d_y / d_b) <= 1:
+            return None, None
+        cos_bb = mpmath.mpf(1) if t.beta == 0 else mpmath.cos(mpmath.asin(mpmath.sin(beta) * mpmath.cos(a_n)))
+        tan_y = mpmath.sqrt((d_y / d_b) ** 2 - 1)
+        s_t = m * (mpmath.pi / 2 + 2 * x * mpmath.tan(a_n)) / mpmath.cos(beta)
+        inv_t = mpmath.tan(a_t) - a_t
+        eta = s_t / (2 * r) + inv_t if t.internal else mpmath.pi / z - s_t / (2 * r) - inv_t
+        if t.internal:
+            ball = d_b * cos_bb * (tan_y - mpmath.tan(tan_y - eta))
+        else:
+            ball = d_b * cos_bb * (mpmath.tan(tan_y + eta) - tan_y)
+        ball_40 = sympy.Float(ball, 40)
+        if ball_40 <= 0:
+            return None, None
+        d_m_ball = mpmath.mpf(ball_40._mpf_)
+        term = d_m_ball / (m * z * mpmath.cos(a_n))
+        target = eta - term if t.internal else term - eta
+        try:
+            alpha_m = solve_inv(sympy.Float(target, 45))
+        except ValueError:   # inv a_M <= 0: the ball's centre would sit inside the base circle
+            return None, None
+        d_m = 2 * r_b / mpmath.cos(mpmath.mpf(alpha_m._mpf_))
+        teeth = int(t.teeth)
+        across = d_m if teeth % 2 == 0 else d_m * mpmath.cos(mpmath.pi / (2 * teeth))
+        over = across - d_m_ball if t.internal else across + d_m_ball
+        return ball_40, sympy.Float(over, 40)
 
 
 def train_datasheets(train: "Train", pairs: list, exact: Callable[[Expr], Expr]) -> list[DataSheet]:
