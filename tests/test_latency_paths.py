@@ -158,3 +158,19 @@ def test_the_balls_in_mpmath_are_the_exact_formulas_figures() -> None:
             if e is not None:
                 assert abs(e - f) <= abs(e) * sympy.Float("1e-38")
                 assert float(sympy.N(e * 1000, 30)) == float(sympy.N(f * 1000, 30))
+
+
+def test_the_json_prints_each_expression_once_and_forgets_it() -> None:
+    """json_out keeps the sstr of each expression object only while one report_json runs
+    (a twin set's radii are the same objects): every pair row is sympy's own sstr of the
+    figure, and no memo is left after the report."""
+    from gearlang.report import json_out
+
+    result = gearlang.analyze(str(ROOT / "examples" / "zf_8hp.gear"))
+    report = json_out.report_json(result, "zf_8hp.gear")
+    assert json_out._PRINTED.get() is None
+    printed = [row["exact"] for p in report["trains"][0]["pairs"] for row in p["rows"]]
+    plain = [sympy.sstr(e) if isinstance(e, sympy.Basic) else e
+             for p in result.trains[0].pairs for (_, _, e, _, _) in p.rows()]
+    assert printed == plain and len(set(printed)) < len(printed)
+    assert json_out.report_json(result, "zf_8hp.gear") == report

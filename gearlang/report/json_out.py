@@ -7,6 +7,7 @@ Lengths are millimetres and angles degrees, whatever the spec used.
 
 from __future__ import annotations
 
+from contextvars import ContextVar
 from typing import Any, Iterable
 
 import sympy
@@ -26,8 +27,22 @@ LENGTH_FIELDS = ("center_distance", "pitch_radius", "base_radius", "tip_radius",
 ANGLE_FIELDS = ("pressure_angle", "helix_angle", "shaft_angle", "operating_pressure_angle")
 
 
+_PRINTED: ContextVar[dict[int, tuple[Any, str]] | None] = ContextVar("_PRINTED", default=None)
+"""While `report_json` runs: the sstr of each expression object printed, by identity (sympy
+hands back the same object for a twin set's radii; its printer orders every sum's terms
+by their complex values, 0.1 ms a term). Kept for that one report only."""
+
+
 def sstr(expr: Any) -> str | None:
-    return None if expr is None else sympy.sstr(as_expr(expr))
+    if expr is None:
+        return None
+    printed = _PRINTED.get()
+    if printed is None:
+        return sympy.sstr(as_expr(expr))
+    hit = printed.get(id(expr))
+    if hit is None or hit[0] is not expr:
+        hit = printed[id(expr)] = (expr, sympy.sstr(as_expr(expr)))
+    return hit[1]
 
 
 def value(symbolic: Any, exact: Any) -> dict[str, Any]:
@@ -267,6 +282,10 @@ def report_json(result: AnalysisResult | None, file: str,
     diags += [d for d in diagnostics if id(d) not in seen]
     trains = [] if result is None else [t for t in result.trains
                                         if train is None or t.name == train]
-    return {"gearlang": __version__, "json_version": JSON_VERSION, "file": file,
-            "diagnostics": [diagnostic_json(d) for d in diags],
-            "trains": [train_json(t) for t in trains]}
+    token = _PRINTED.set({})
+    try:
+        return {"gearlang": __version__, "json_version": JSON_VERSION, "file": file,
+                "diagnostics": [diagnostic_json(d) for d in diags],
+                "trains": [train_json(t) for t in trains]}
+    finally:
+        _PRINTED.reset(token)
