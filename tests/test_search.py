@@ -386,3 +386,81 @@ def test_write_names_the_design_files_an_earlier_run_left(tmp_path: Path, capsys
     out = capsys.readouterr()
     assert sorted(p.name for p in designs.iterdir()) == ["one_1.gear", "one_2.gear", "one_3.gear"]   # kept
     assert "also holds 2 design file(s) of an earlier run, not this search's: one_2.gear, one_3.gear" in out.out + out.err
+
+
+REFUSED_FIRST = """
+param Ns in 8..20 "sun teeth"
+param Np in 8..20 "planet teeth"
+train egt {
+    module 1mm
+    ground frame
+    gear sun (teeth = Ns)
+    carrier arm
+    gear planet (teeth = Np) x 3
+    ring annulus (teeth = Ns + 2*Np)
+    revolute sun, arm, annulus -> frame
+    revolute planet -> arm
+    mesh sun -- planet
+    mesh planet -- annulus
+    search { minimize teeth(annulus); keep 3 }
+}
+"""
+
+
+def brute_refused_first() -> list[tuple[int, int]]:
+    """By hand: a ring's tip circle r - m must stand outside its base circle r cos 20 deg,
+    z_r > 2 / (1 - cos 20 deg) = 33.2, so z_r >= 34; (N_s + N_r)/3 whole; neighbours clear,
+    (N_s + N_p) sin 60 deg > N_p + 2 (module 1). Smallest ring first, ties by (N_s, N_p)."""
+    found = [(ns + 2 * np_, ns, np_) for ns in range(8, 21) for np_ in range(8, 21)
+             if ns + 2 * np_ >= 34 and (2 * ns + 2 * np_) % 3 == 0
+             and (ns + np_) * math.sin(math.pi / 3) > np_ + 2]
+    return [(ns, np_) for _, ns, np_ in sorted(found)]
+
+
+def test_designs_the_analysis_refuses_do_not_hide_the_next_best(client) -> None:
+    """The kernels do not model the ring's interference, so the best exact solutions (rings
+    of 20-33 teeth) are refused by the full analysis; the search keeps looking, in one
+    process and on the cluster alike, and reports the three best designs there are."""
+    train = compile_text(REFUSED_FIRST).model.trains[0]
+    problem = compile_problem(train)
+    local = search(train, problem)
+    remote = search(train, problem, client=client)
+    expected = brute_refused_first()[:3]
+    assert [tuple(int(v) for v in d.params.values()) for d in local.designs] == expected
+    assert [d.params for d in remote.designs] == [d.params for d in local.designs]
+    assert local.failed_analysis > 0 and any("sweep ran" in n for n in local.notes)
+
+
+CONTACT = """
+param N1 in 10..40 "pinion teeth"
+train pair {
+    module 2mm
+    ground frame
+    gear pinion (teeth = N1)
+    gear wheel  (teeth = 2*N1)
+    revolute pinion, wheel -> frame
+    mesh pinion -- wheel
+    require contact_ratio(pinion -- wheel) >= 1.6
+    search { minimize teeth(pinion); keep 2 }
+}
+"""
+
+
+def test_a_requirement_with_no_closed_form_does_not_empty_the_search() -> None:
+    """The contact ratio is decided by each design's analysis only. By hand (ISO 53, module
+    2, standard centre distance): eps = [sqrt(ra1^2 - rb1^2) + sqrt(ra2^2 - rb2^2) - a sin 20]
+    / (pi m cos 20) first reaches 1.6 at N1 = 18; the two best are 18 and 19."""
+    alpha, m = math.radians(20), 2.0
+
+    def eps(z1: int) -> float:
+        z2 = 2 * z1
+        r1, r2 = m * z1 / 2, m * z2 / 2
+        path = (math.sqrt((r1 + m) ** 2 - (r1 * math.cos(alpha)) ** 2)
+                + math.sqrt((r2 + m) ** 2 - (r2 * math.cos(alpha)) ** 2) - (r1 + r2) * math.sin(alpha))
+        return path / (math.pi * m * math.cos(alpha))
+
+    expected = [z for z in range(10, 41) if eps(z) >= 1.6][:2]
+    assert expected == [18, 19]
+    train = compile_text(CONTACT).model.trains[0]
+    result = search(train, compile_problem(train))
+    assert [int(d.params["N1"]) for d in result.designs] == expected

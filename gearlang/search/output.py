@@ -112,11 +112,13 @@ def text_table(result: SearchResult, problem: Problem) -> str:
              f"evaluated, {result.pruned:,} pruned by the kernels, {result.found:,} exact solutions"
              + (" (interrupted)" if result.interrupted else "")]
     if result.failed_analysis:
-        lines.append(f"{result.failed_analysis} exact solutions were refused by the full analysis "
-                     "(pair geometry, a check with no closed form)")
+        one = result.failed_analysis == 1
+        lines.append(f"{result.failed_analysis} of the best exact solution{'' if one else 's'} "
+                     f"{'was' if one else 'were'} refused by the full analysis (pair geometry, a check "
+                     "with no closed form)")
     if not result.designs:
         lines.append("no design meets every requirement")
-        return "\n".join(lines + result.notes) + "\n"
+        return "\n".join(lines + [f"note: {n}" for n in result.notes]) + "\n"
     names = [a.name for a in problem.space.axes]
     units = {a.name: a.domain.unit for a in problem.space.axes}
     header = ["#"] + names + [o.text for o in problem.objectives] + (["front"] if len(problem.objectives) > 1 else [])
@@ -131,7 +133,8 @@ def text_table(result: SearchResult, problem: Problem) -> str:
     for row in rows:
         lines.append("  ".join(cell.rjust(w) for cell, w in zip(row, widths)).rstrip())
     lines += [f"note: {n}" for n in result.notes]
-    lines.append(f"{len(result.designs)} designs kept, each re-verified by the full analysis "
+    lines.append(f"{len(result.designs)} design{'' if len(result.designs) == 1 else 's'} kept, each "
+                 f"re-verified by the full analysis "
                  f"({result.seconds:.2f} s, {result.workers} worker{'s' if result.workers != 1 else ''})")
     return "\n".join(lines) + "\n"
 

@@ -57,6 +57,7 @@ class SearchResult:
     workers: int = 1
     notes: list[str] = field(default_factory=list)
     cpu: dict[int, float] = field(default_factory=dict)   # chunk CPU seconds by process id
+    measured: int = 0         # solutions whose objectives the analysis measured (no closed form)
 
 
 def bind(train: Train, problem: Problem, values: tuple[Fraction, ...]) -> Train:
@@ -182,9 +183,67 @@ def local_cluster(workers: int) -> Any:
 
 def search(train: Train, problem: Problem, *, workers: int | None = None, scheduler: str | None = None,
            client: Any = None, keep_all: bool = False, progress: Progress | None = None) -> SearchResult:
-    """Every chunk, merged; the best `problem.keep` verified by the full analysis."""
+    """Every chunk, merged; the best `problem.keep` verified by the full analysis. The
+    chunks keep only the candidates that can be among the best; where the full analysis
+    refuses some of them (a check or requirement the kernels cannot model), the sweep runs
+    again keeping more, until `keep` designs pass or every solution has been analysed."""
     started = time.perf_counter()
     result = SearchResult(problem.train, problem.space.size)
+    objectives = len(problem.objectives)
+    verdicts: dict[int, Design | None] = {}   # a candidate's full analysis, by index, across sweeps
+    own = None
+    try:
+        if client is None and (workers or scheduler):
+            from distributed import Client
+
+            if scheduler:
+                try:
+                    refused(scheduler)
+                    client = own = Client(scheduler, timeout="10s")
+                except (OSError, TimeoutError, ValueError) as exc:
+                    raise SchedulerUnreachable(scheduler, exc) from None
+            else:
+                client = own = Client(local_cluster(workers or 1))
+        if client is not None:
+            result.workers = len(client.scheduler_info().get("workers", {})) or 1
+        else:
+            kernels(problem)   # compiled once, before the first chunk
+        asked, sweeps = problem, 0
+        while True:
+            sweeps += 1
+            kept = _sweep(train, asked, result, keep_all, progress, client)
+            failed, last = _verify_best(train, problem, kept, result, keep_all, verdicts)
+            # every candidate a trim dropped had asked.keep kept ones ahead of it: none can
+            # rank before the last design taken when that design is among the first asked.keep
+            if keep_all or result.interrupted or len(kept) >= result.found or \
+                    (len(result.designs) >= problem.keep and last <= asked.keep):
+                break
+            asked = dataclasses.replace(asked, keep=2 * asked.keep + failed)
+        if sweeps > 1:
+            result.notes.append(f"the full analysis refused {result.failed_analysis} of the best solutions: "
+                                f"the sweep ran {sweeps} times, keeping up to {asked.keep} candidates")
+    finally:
+        if own is not None:
+            cluster = getattr(own, "cluster", None)
+            own.close()
+            if cluster is not None and not scheduler:
+                cluster.close()
+    if any(o.expr is None for o in problem.objectives):
+        result.notes.append("objectives without a closed form were measured by the analysis of "
+                            f"each of the {result.measured} solutions")
+    if problem.open_requirements:
+        result.notes.append("decided only by the full analysis of each kept design (no closed form): "
+                            + "; ".join(f"`{t}`" for t in problem.open_requirements))
+    result.seconds = time.perf_counter() - started
+    return result
+
+
+def _sweep(train: Train, problem: Problem, result: SearchResult, keep_all: bool,
+           progress: Progress | None, client: Any) -> list[Candidate]:
+    """One pass over the space: the candidates that can be among `problem.keep` best (every
+    solution with `keep_all`), the counts in `result` (a pass's own); Ctrl-C keeps what
+    was evaluated so far."""
+    result.evaluated = result.pruned = result.rejected = result.found = 0
     kept: list[Candidate] = []
     best: list[Candidate | None] = [None]
     objectives = len(problem.objectives)
@@ -207,57 +266,44 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
         if progress is not None:
             progress(result.evaluated, result.size, best[0], problem)
 
-    own = None
     try:
-        if client is None and (workers or scheduler):
-            from distributed import Client
-
-            if scheduler:
-                try:
-                    refused(scheduler)
-                    client = own = Client(scheduler, timeout="10s")
-                except (OSError, TimeoutError, ValueError) as exc:
-                    raise SchedulerUnreachable(scheduler, exc) from None
-            else:
-                client = own = Client(local_cluster(workers or 1))
         if client is not None:
-            result.workers = len(client.scheduler_info().get("workers", {})) or 1
             _dask(problem, problem.space.chunks(result.workers), keep_all, take, client)
         else:
-            kernels(problem)   # compiled once, before the first chunk
             _local(problem, problem.space.chunks(), keep_all, take)
     except KeyboardInterrupt:
         result.interrupted = True
         result.notes.append("interrupted: the designs below come from the candidates evaluated so far")
-    finally:
-        if own is not None:
-            cluster = getattr(own, "cluster", None)
-            own.close()
-            if cluster is not None and not scheduler:
-                cluster.close()
     if any(o.expr is None for o in problem.objectives):
         kept = [_measured(train, problem, c) for c in kept]
-        result.notes.append("objectives without a closed form were measured by the analysis of "
-                            f"each of the {len(kept)} solutions")
-    ordered = rank(kept, objectives)
+        result.measured = len(kept)
+    return kept
+
+
+def _verify_best(train: Train, problem: Problem, kept: list[Candidate], result: SearchResult,
+                 keep_all: bool, verdicts: dict[int, Design | None]) -> tuple[int, int]:
+    """The full analysis of the kept candidates, best first, until `problem.keep` pass
+    (each candidate analysed once over every sweep); returns (how many it refused, the
+    1-based place of the last one it looked at)."""
+    ordered = rank(kept, len(problem.objectives))
     if keep_all:
         result.solutions = [c for _, c in ordered]
+    result.designs, failed, place = [], 0, 0
     try:
-        for front, candidate in ordered:
+        for place, (front, candidate) in enumerate(ordered, 1):
+            if candidate.index not in verdicts:
+                verdicts[candidate.index] = verify(train, problem, candidate, front)
+            design = verdicts[candidate.index]
+            if design is None:
+                failed += 1
+            else:
+                result.designs.append(dataclasses.replace(design, front=front))
             if len(result.designs) >= problem.keep:
                 break
-            design = verify(train, problem, candidate, front)
-            if design is None:
-                result.failed_analysis += 1
-            else:
-                result.designs.append(design)
     except KeyboardInterrupt:
         result.interrupted = True
-    if problem.open_requirements:
-        result.notes.append("decided only by the full analysis of each kept design (no closed form): "
-                            + "; ".join(f"`{t}`" for t in problem.open_requirements))
-    result.seconds = time.perf_counter() - started
-    return result
+    result.failed_analysis = failed
+    return failed, place
 
 
 def refused(scheduler: str) -> None:
