@@ -464,3 +464,32 @@ def test_a_requirement_with_no_closed_form_does_not_empty_the_search() -> None:
     train = compile_text(CONTACT).model.trains[0]
     result = search(train, compile_problem(train))
     assert [int(d.params["N1"]) for d in result.designs] == expected
+
+
+def test_a_searched_parameter_nothing_reads_is_named() -> None:
+    """A domain on a parameter the train never reads is likely a slip: it is not searched
+    (the space stays the same size) and a note names it."""
+    text = "param Unused in 1..3 \"a slip\"\n" + SIMPLE
+    train = compile_text(text).model.trains[0]
+    problem = compile_problem(train)
+    plain = compile_problem(compile_text(SIMPLE).model.trains[0])
+    assert problem.space.size == plain.space.size and problem.unused == ["Unused"]
+    assert any("`Unused`" in n for n in search(train, problem).notes)
+
+
+def test_the_csv_gives_an_angle_objective_in_degrees_beside_its_param() -> None:
+    """`maximize ang` of `param ang in [20deg, 25deg]`: the CSV row has the param in deg and
+    the objective too (25, not 5*pi/36 rad), as the text table shows them."""
+    from gearlang.search.output import to_csv
+
+    text = ("param N1 in 15..20 \"pinion\"\nparam ang in [20deg, 25deg] \"pressure angle\"\n"
+            "train pair {\n    module 2mm\n    pressure_angle ang\n    ground frame\n"
+            "    gear pinion (teeth = N1)\n    gear wheel  (teeth = 3*N1)\n"
+            "    revolute pinion, wheel -> frame\n    mesh pinion -- wheel\n"
+            "    search { maximize ang; minimize teeth(pinion); keep 2 }\n}\n")
+    train = compile_text(text).model.trains[0]
+    problem = compile_problem(train)
+    rows = [line.split(",") for line in to_csv(search(train, problem), problem).splitlines()]
+    header = rows[0]
+    for row in rows[1:]:
+        assert float(row[header.index("ang")]) == float(row[header.index("maximize ang")]) == 25

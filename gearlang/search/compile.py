@@ -74,6 +74,8 @@ class Problem:
     objectives: list[Objective]
     keep: int
     open_requirements: list[str] = field(default_factory=list)
+    unused: list[str] = field(default_factory=list)
+    """Parameters given a domain that nothing in the train reads: not searched (a note)."""
 
     @property
     def symbols(self) -> list[sympy.Symbol]:
@@ -184,7 +186,8 @@ def compile_problem(train: Train, keep: int | None = None) -> Problem:
     atoms.sort(key=lambda a: (a.kind == "boolean", a.cost))
     objectives = [_objective(o, train, analysis) for o in (train.search.objectives if train.search else ())]
     keep = keep or (train.search.keep if train.search and train.search.keep else 20)
-    return Problem(train.name, space, atoms, objectives, keep, open_requirements)
+    unused = [p.name for p in train.params.values() if p.domain is not None and p.symbol not in used]
+    return Problem(train.name, space, atoms, objectives, keep, open_requirements, unused)
 
 
 def _one_planet_clears(condition: Any, space: Space) -> Any:

@@ -41,6 +41,14 @@ def _display(value: Fraction, unit: str) -> tuple[int | float, str]:
     return _number(value), "" if unit == "count" else SI_SUFFIX.get(unit, unit)
 
 
+def _shown_exact(value: sympy.Expr, unit: str) -> str:
+    """An objective's exact value in the units the params beside it are shown in (mm, deg,
+    rpm: a CSV row has no unit column), e.g. `25` for 5 pi/36 rad."""
+    if unit in ("angle", "speed") and value.is_number:
+        return sympy.sstr(value * (180 if unit == "angle" else 30) / sympy.pi)
+    return _exact(value, unit)["exact"]
+
+
 def _exact(value: sympy.Expr, unit: str) -> dict[str, Any]:
     scale = 1000 if unit == "length" else 1
     value = value * scale
@@ -94,7 +102,7 @@ def to_csv(result: SearchResult, problem: Problem) -> str:
     for number, design in enumerate(result.designs, 1):
         row: list[Any] = [number, design.front]
         row += [_display(design.params[n], units[n])[0] for n in names]
-        row += [_exact(v, o.unit)["exact"] for (_, _, v), o in zip(design.objectives, problem.objectives)]
+        row += [_shown_exact(v, o.unit) for (_, _, v), o in zip(design.objectives, problem.objectives)]
         row += [r["g"] for r in design.ratios]
         writer.writerow(row)
     return out.getvalue()

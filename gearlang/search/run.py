@@ -231,6 +231,10 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
     if any(o.expr is None for o in problem.objectives):
         result.notes.append("objectives without a closed form were measured by the analysis of "
                             f"each of the {result.measured} solutions")
+    if problem.unused:
+        result.notes.append("not searched, as nothing in the train reads "
+                            + ("them" if len(problem.unused) > 1 else "it") + ": "
+                            + ", ".join(f"`{n}`" for n in problem.unused))
     if problem.open_requirements:
         result.notes.append("decided only by the full analysis of each kept design (no closed form): "
                             + "; ".join(f"`{t}`" for t in problem.open_requirements))
