@@ -408,3 +408,18 @@ def test_a_rack_is_never_undercut() -> None:
         result = analyze(RACK_RATIO.replace("REQUIREMENT", "ratio(pinion -> bar) == 18mm")
                          .replace("teeth = 10", f"teeth = {teeth}"))
         assert not [d for d in result.diagnostics if d.code == "undercut"], teeth
+
+
+def test_a_measure_inside_arithmetic_is_named_a_measure() -> None:
+    """`require teeth(b)/2 >= 30` is refused as before, but the message says `teeth` is a
+    measure (not 'no function named teeth'), and the fix it suggests compiles and holds."""
+    from gearlang.frontend import compile_text
+
+    spec = ("train t {\n    module 1mm\n    ground frame\n    gear a (teeth = 20)\n    gear b (teeth = 40)\n"
+            "    revolute a, b -> frame\n    mesh a -- b\n    require REQ\n}\n")
+    (d,) = [d for d in compile_text(spec.replace("REQ", "teeth(b)/2 >= 20"), "t.gear").diagnostics
+            if d.severity.value == "error"]
+    assert d.code == "unknown-function" and "`teeth` is a measure" in d.message
+    assert "`teeth(b)` alone" in (d.help or "")
+    (req,) = analyze(spec.replace("REQ", "teeth(b) >= 40")).trains[0].requirements
+    assert req.satisfied is True

@@ -15,6 +15,7 @@ import sympy
 from gearlang import units
 from gearlang.diagnostics import Diagnostics, did_you_mean, error
 from gearlang.limits import current
+from gearlang.model import MEASURE_NAMES
 from gearlang.source import Span
 from gearlang.syntax import ast
 
@@ -182,6 +183,16 @@ class Evaluator:
 
     def _Call(self, node: ast.Call, depth: int) -> Value:
         name = node.func.text
+        if name not in _FUNCTIONS and name in MEASURE_NAMES:
+            call = node.span.text.strip()
+            self.diagnostics.add(error(
+                "unknown-function", f"`{name}` is a measure, not a function: it cannot be part of an "
+                "expression here", node.func.span, label="a measure inside arithmetic",
+                notes=("a `require` compares one measure, whole, with a value; only a `search` "
+                       "objective computes with measures",),
+                help=f"put `{call}` alone on one side of the comparison and move the arithmetic "
+                     "to the other"))
+            return poison(node.span)
         if name not in _FUNCTIONS:
             self.diagnostics.add(error(
                 "unknown-function", f"no function named `{name}`", node.func.span,
