@@ -252,3 +252,20 @@ def test_a_gear_in_no_mesh_with_impossible_teeth_is_refused_and_has_no_sheet(att
     assert why in d.message
     t = result.train()
     assert train_datasheets(t.train, t.pairs, t.exact) == []
+
+
+def test_an_inch_sheet_quotes_the_diametral_pitch() -> None:
+    """`diametral_pitch 10/in`: an inch drawing's data block gives the normal diametral
+    pitch P_n = 10 per inch, not a module of 0.1 in; by hand d = z / P = 20/10 = 2 in and
+    d_a = (z + 2) / P = 2.2 in."""
+    from gearlang.analysis.api import analyze
+    from gearlang.report.sections.datasheet import rows, sheets
+
+    spec = ("train dp {\n    diametral_pitch 10/in\n    face_width 1in\n    ground frame\n"
+            "    gear pinion (teeth = 20)\n    gear wheel (teeth = 40)\n    revolute pinion, wheel -> frame\n"
+            "    mesh pinion -- wheel\n}\n")
+    (ta,) = analyze(spec).trains
+    table = {symbol: (value, unit) for _, symbol, value, unit in rows(sheets(ta)[0])}
+    assert "m_n" not in table and table["P_n"][1] == "1/in"
+    assert math.isclose(table["P_n"][0], 10, rel_tol=1e-12)
+    assert math.isclose(table["d"][0], 2, rel_tol=1e-12) and math.isclose(table["d_a"][0], 2.2, rel_tol=1e-12)

@@ -1,5 +1,5 @@
-"""The gear data sheets: what a drawing's data table quotes for each gear (z, m_n, a_n,
-b and hand, x, the circles, tooth thickness, span W_k over k teeth, dimension over balls
+"""The gear data sheets: what a drawing's data table quotes for each gear (z, m_n or, in
+inches, the normal diametral pitch P_n, a_n, b and hand, x, the circles, tooth thickness, span W_k over k teeth, dimension over balls
 M_d), in the spec's units; the `datasheet` report format, and the JSON `datasheet` list.
 
 The figures come from `gearlang.analysis.geometry.inspection` (ISO 21771 / DIN 3960)."""
@@ -16,7 +16,7 @@ from gearlang.report.derivation import Derivation, Section
 from gearlang.report.names import Name
 
 _LENGTH = {"mm": sympy.Integer(1000), "in": sympy.Rational(5000, 127)}
-_DIGITS = {"mm": 4, "in": 5}
+_DIGITS = {"mm": 4, "in": 5, "1/in": 4}
 
 
 def sheets(ta: TrainAnalysis) -> list[DataSheet]:
@@ -37,6 +37,8 @@ def rows(sheet: DataSheet) -> list[tuple[str, str, Any, str]]:
     u = sheet.unit
     out: list[tuple[str, str, Any, str]] = [
         ("number of teeth", "z", sheet.teeth, ""),
+        # an inch drawing quotes the normal diametral pitch P_n = 1/m_n (per inch), not a module
+        ("normal diametral pitch", "P_n", 1 / _length(sheet.module_n, u), "1/in") if u == "in" else
         ("normal module", "m_n", _length(sheet.module_n, u), u),
         ("normal pressure angle", "alpha_n", _deg(sheet.alpha_n), "deg"),
         ("helix angle", "beta", _deg(sheet.beta), "deg"),
