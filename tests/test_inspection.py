@@ -216,7 +216,16 @@ def test_datasheet_format_on_errors_and_without_trains(tmp_path, capsys: pytest.
     shaft = tmp_path / "shaft.gear"
     shaft.write_text("train t { ground f\n shaft s\n revolute s -> f }\n")
     assert main(["analyze", str(shaft), "--format", "datasheet"]) == 0
-    assert "has no cylindrical gear with a module" in " ".join(capsys.readouterr().out.split())
+    assert "has no gear a data sheet is made for" in " ".join(capsys.readouterr().out.split())
+    worm = Path(__file__).resolve().parent.parent / "examples" / "worm_reducer.gear"
+    assert main(["analyze", str(worm), "--format", "datasheet"]) == 0   # it has a module, but no sheet
+    assert "not for racks, bevel or noncircular gears, worms or worm wheels" in " ".join(capsys.readouterr().out.split())
+    free = tmp_path / "free.gear"
+    free.write_text("param N in 18..30 \"teeth\"\ntrain t {\n module 2mm\n ground f\n gear a (teeth = N)\n"
+                    " gear b (teeth = 40)\n revolute a, b -> f\n mesh a -- b\n}\n")
+    assert main(["analyze", str(free), "--format", "datasheet"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "No sheet for `a`:" in out and "free param" in out
 
 
 def test_worms_and_worm_wheels_have_no_data_sheet() -> None:

@@ -208,3 +208,11 @@ def test_report_facade_gives_every_format(result):
             or "<mfrac><mn>3</mn><mn>10</mn></mfrac>" in report(result, fmt)
     with pytest.raises(ValueError):
         report(result, "pdf")
+
+
+def test_a_markdown_title_escapes_the_file_name() -> None:
+    """Markdown passes raw HTML through: a spec saved as `we&ird <n>.gear` would lose `<n>`
+    in a rendered title; outside its code spans the title is escaped, inside them kept."""
+    from gearlang.report.render.md import _plain
+
+    assert _plain("Train `a<b>` (we&ird <n>.gear)") == "Train `a<b>` (we&amp;ird &lt;n&gt;.gear)"

@@ -46,10 +46,18 @@ def _where(step: Relation) -> str:
     return ", ".join(f"`{w}`" for w in where(step.spans))
 
 
+def _plain(title: str) -> str:
+    """A title's text outside its code spans with `&`, `<`, `>` escaped: a file named
+    `we&ird <n>.gear` must not read as an HTML tag (Markdown passes raw HTML through)."""
+    parts = title.split("`")
+    return "`".join(p if i % 2 else p.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+                    for i, p in enumerate(parts))
+
+
 def render_md(derivation: Derivation) -> str:
     """GitHub-flavoured Markdown with `$...$` math."""
     symbols = derivation.symbols
-    out = [f"# {derivation.title}", ""]
+    out = [f"# {_plain(derivation.title)}", ""]
     for number, section in enumerate(derivation.sections, 1):
         out += [f"## {number}. {section.title}", ""]
         for step in section.steps:

@@ -85,7 +85,16 @@ def datasheet_section(ta: TrainAnalysis) -> Section:
         body = [(q, Name(s) if s else "", _cell(v, unit), unit) for q, s, v, unit in rows(sheet)]
         section.table(("quantity", "symbol", "value", "unit"), body,
                       caption=f"`{sheet.gear}`" + (" (internal)" if sheet.internal else ""))
+    left = [name for name in ta.train.gears if name not in {s.gear for s in found}]
+    if left:
+        section.prose(f"No sheet for {', '.join(f'`{n}`' for n in left)}: {WHICH}.")
     return section
+
+
+WHICH = ("sheets are made for cylindrical involute gears with a module and numeric teeth, not "
+         "for racks, bevel or noncircular gears, worms or worm wheels, nor while a tooth count "
+         "or the module is a free param")
+"""Which gears get a data sheet (inspection.train_datasheets), as the reports say it."""
 
 
 def datasheet_json(ta: TrainAnalysis) -> list[dict[str, Any]]:
@@ -118,7 +127,7 @@ def datasheet_document(result: AnalysisResult, file: str, train: str | None = No
             continue
         section = datasheet_section(ta)
         if not section:
-            section.prose(f"train `{ta.name}` has no cylindrical gear with a module: no data sheet.")
+            section.prose(f"train `{ta.name}` has no gear a data sheet is made for: {WHICH}.")
         section.title = f"`{ta.name}`: gear data sheets"
         section.key = f"{ta.name}-datasheet"
         document.add(section)
