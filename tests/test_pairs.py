@@ -1223,3 +1223,31 @@ def test_a_centre_distance_for_backlash_is_real_or_none() -> None:
     text = (root / "examples" / "seed" / "harmonic.gear").read_text().replace("backlash = 0.005mm", "backlash = 0.2mm")
     result = analyze(text)
     assert not [d for d in result.diagnostics if d.code == "internal-error"]
+
+
+def test_thin_tips_are_judged_on_the_normal_tip_land() -> None:
+    """z = 14, x = 1.08, m_n = 2, beta = 30 deg: by hand (ISO 21771, floats here) the
+    transverse tip land s_at is 0.226 m_n, above the 0.2 m_n guidance, but the land in the
+    normal section, s_an = s_at cos b_a with tan b_a = tan b r_a / r, is 0.183 m_n: the
+    helical pinion warns. The same teeth as a spur gear (s_an = s_at) do not."""
+    from gearlang.analysis.api import analyze
+
+    m, z, x, a_n, beta = 2.0, 14, 1.08, math.radians(20), math.radians(30)
+    a_t = math.atan(math.tan(a_n) / math.cos(beta))
+    r = m * z / (2 * math.cos(beta))
+    r_a, r_b = r + (1 + x) * m, r * math.cos(a_t)
+    s_t = m / math.cos(beta) * (math.pi / 2 + 2 * x * math.tan(a_n))
+    a_at = math.acos(r_b / r_a)
+
+    def inv(a: float) -> float:
+        return math.tan(a) - a
+
+    s_at = 2 * r_a * (s_t / (2 * r) + inv(a_t) - inv(a_at))
+    s_an = s_at * math.cos(math.atan(math.tan(beta) * r_a / r))
+    assert s_at / m > 0.2 > s_an / m
+    spec = ("train t {\n    module 2mm\n    pressure_angle 20deg\n    helix 30deg\n    face_width 20mm\n"
+            "    ground frame\n    gear p (teeth = 14, profile_shift = 1.08, hand = right)\n"
+            "    gear w (teeth = 60, profile_shift = -1.08, hand = left)\n    revolute p, w -> frame\n"
+            "    mesh p -- w\n}\n")
+    (thin,) = [d for d in analyze(spec).diagnostics if d.code == "thin-tips"]
+    assert f"{s_an * 1000:.3g} mm" in thin.message

@@ -121,12 +121,14 @@ def check_pair(train: Train, pair: PairGeometry, analysis: Any) -> list[Diagnost
                          _span(gear, "profile_shift"), label=f"profile shift of `{name}`", help=fix))
     if pair.data.get("tip_faults"):
         return out
-    for name, s_at in (pair.data.get("thin_tips") or {}).items():
+    for name, s_an in (pair.data.get("thin_tips") or {}).items():
         m_n = pair.value("module_normal") or 1.0
-        out.append(warning("thin-tips", f"the teeth of `{name}` are nearly pointed: tip thickness "
-                           f"{s_at * 1000:.3g} mm ({s_at / m_n:.2g} m_n)", _span(train.gears[name], "profile_shift"),
-                           label=f"profile shift of `{name}`", notes=(f"s_at = d_a (s_t/d + inv a_t - inv a_at) "
-                           f"(ISO 21771); handbooks ask {inv_.THIN_TIPS:g}-0.4 m_n of tip land",),
+        out.append(warning("thin-tips", f"the teeth of `{name}` are nearly pointed: tip land "
+                           f"{s_an * 1000:.3g} mm ({s_an / m_n:.2g} m_n) in the normal section",
+                           _span(train.gears[name], "profile_shift"),
+                           label=f"profile shift of `{name}`", notes=(f"s_an = s_at cos b_a, s_at = d_a (s_t/d + "
+                           f"inv a_t - inv a_at), tan b_a = tan b r_a / r (ISO 21771); handbooks ask "
+                           f"{inv_.THIN_TIPS:g}-0.4 m_n of tip land",),
                            help=f"bring the profile shift of `{name}` nearer 0 (share the shift sum with its "
                                 "mate), or use more teeth"))
     if pair.data.get("center_too_small"):

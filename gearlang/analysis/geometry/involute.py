@@ -286,6 +286,14 @@ def tip_thickness(tooth: ToothGeometry) -> float:
     return 2 * r_a * (s_t / (2 * num(tooth.pitch_radius)) + num(inv(tooth.alpha_t)) - (math.tan(a_at) - a_at))
 
 
+def tip_land_normal(tooth: ToothGeometry) -> float:
+    """s_an = s_at cos b_a, tan b_a = tan b r_a / r: the tip land in the normal section, the
+    one the 0.2-0.4 m_n guidance means (a helical tooth's transverse land is wider by
+    1/cos b_a); in metres."""
+    r_a, r = num(tooth.tip_radius), num(tooth.pitch_radius)
+    return tip_thickness(tooth) * math.cos(math.atan(math.tan(num(tooth.beta)) * r_a / r))
+
+
 @functools.lru_cache(maxsize=1024, typed=True)
 def working_pressure_angle(alpha_t: Expr, alpha_n: Expr, x_sum: Expr, z_sum: Expr) -> Expr:
     """inv a_wt = inv a_t + 2 tan a_n (x1 + x2)/(z1 + z2) (ISO 21771; internal: x2 - x1,

@@ -183,7 +183,8 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
             t1 = _with_k(t1, k)
             t2 = _with_k(t2, k)
             pair.tooth = {g1.name: t1, g2.name: t2}
-            pair.add("tip_shortening", "k", "tip shortening (x1 + x2) - (a_w - a)/m_n", k, "")
+            made_for = "a_w" if design is zero_backlash else "E"   # the stated E beyond a_w cuts them (DIN 3960)
+            pair.add("tip_shortening", "k", f"tip shortening (x1 + x2) - ({made_for} - a)/m_n", k, "")
     add_circles(pair, g1.name, t1)
     add_circles(pair, g2.name, t2)
     faults = {g.name: f for g, t in ((g1, t1), (g2, t2)) if (f := inv_.tip_fault(t)) is not None}
@@ -192,7 +193,7 @@ def _parallel(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, t2: Too
         pair.add("center_distance", "E", "operating centre distance E = u_pi + u_po", center, "mm", "Eq. 1.5")
         return
     pair.data["thin_tips"] = {g.name: s for g, t in ((g1, t1), (g2, t2)) if not t.internal and is_num(
-        t.tip_radius, t.x, t.alpha_t, t.module_n) and (s := inv_.tip_thickness(t)) < inv_.THIN_TIPS * num(t.module_n)}
+        t.tip_radius, t.x, t.alpha_t, t.module_n) and (s := inv_.tip_land_normal(t)) < inv_.THIN_TIPS * num(t.module_n)}
     pair.add("clearance", "c", "clearance (h_f* - h_a*) m_n", t1.clearance, "mm")
     pair.add("center_distance", "E", "operating centre distance E = u_pi + u_po", center, "mm", "Eq. 1.5")
     pair.add("operating_pressure_angle", "alpha_wt", "operating (working) transverse pressure angle",
