@@ -114,17 +114,26 @@ def check_pair(layout: Layout, pair: PairFigures, ia: str, ib: str, angle: float
 
 def _check_rack(layout: Layout, pair: PairFigures, ia: str, ib: str, angle: float,
                 rack_first: bool) -> PairReport:
-    """A gear sector facing the rack (the gear's -y side) against the whole rack bar."""
+    """A gear sector facing the rack (the gear's direction rack_turn - pi/2: its -y side
+    for a rack below it) against the whole rack bar, turned as placed. On a rack's own
+    face plane (a pinion's third and later racks): a helical gear's slab there, turned by
+    the twist dz tan(beta) / r it has at that height."""
     pose = layout.pose(angle)
     gear_name, rack_name = (pair.b, pair.a) if rack_first else (pair.a, pair.b)
     gi, ri = (ib, ia) if rack_first else (ia, ib)
     pg, pr = layout.bodies[gi], layout.bodies[ri]
-    (xg, yg, tg), (xr, yr, _) = pose[gi], pose[ri]
+    (xg, yg, tg), (xr, yr, turn) = pose[gi], pose[ri]
     phi = pg.phase[gear_name] + tg
-    spec = _slab(layout.specs[gear_name])
+    full = layout.specs[gear_name]
+    spec = _slab(full)
+    z = pg.z[gear_name]
+    if spec.face_width < full.face_width:   # a helical slab at the rack's height
+        dz = pr.z[rack_name] - z
+        phi += dz * math.tan(full.helix) / full.pitch_radius
+        z = pr.z[rack_name]
     rack_spec = layout.specs[rack_name].with_(face_width=spec.face_width)
-    gear = placed(sector_solid(spec, -math.pi / 2 - phi), xg, yg, pg.z[gear_name], phi)
-    rack = placed(rack_solid(rack_spec, layout, rack_name), xr, yr, pr.z[rack_name], 0.0)
+    gear = placed(sector_solid(spec, turn - math.pi / 2 - phi), xg, yg, z, phi)
+    rack = placed(rack_solid(rack_spec, layout, rack_name), xr, yr, pr.z[rack_name], turn)
     figures = check_mesh(gear, rack)
     return PairReport(ia, ib, angle, figures, expected_distance(layout, pair))
 

@@ -176,8 +176,11 @@ def _cylinder(values: tuple[float, float, float]) -> str:
 def _body_lines(layout: Layout, p: Placement, colour: tuple[float, float, float] | None) -> list[str] | None:
     """The BODIES entry of one body instance, None when nothing is built or posed."""
     fields = [f"axis=({_number(p.x)}, {_number(p.y)})", f"ratio={_number(p.ratio)}"]
-    if p.kind is BodyKind.RACK:   # a rack slides along x by ratio (m per rad of the input)
+    if p.kind is BodyKind.RACK:   # a rack slides by ratio (m per rad of the input) along its slide
         fields[1] = f"slide={_number(p.ratio * MM * math.pi / 180)}"
+        if p.slide or p.rack_turn:   # a rack above its pinion: slide direction, bar turn (deg)
+            fields.append(f"along={_number(math.degrees(p.slide))}")
+            fields.append(f"bar_turn={_number(math.degrees(p.rack_turn))}")
     if colour is not None:
         fields.insert(0, "colour=(" + ", ".join(_number(c) for c in colour) + ")")
     if p.carrier is not None:
@@ -287,7 +290,7 @@ def parameters(layout: Layout, angle: float = 0.0) -> str:
               "# the input; orbit: a planet's (carrier, radius mm, angle deg at input angle 0); gears:",
               "# {gear: (bottom face z mm, phase deg)}; hub, shaft, carrier plate and pin: cylinders",
               "# (radius, z0, height) mm on the axis; pins: (orbit radius mm, angle deg) of each pin.",
-              "# A rack's body slides along x by slide mm per degree of the input instead of turning.",
+              "# A rack slides slide mm per input degree along x (along: deg), its bar turned bar_turn deg.",
               "# orient: a bevel mate's (apex height mm, tilt deg, azimuth deg): turned by -tilt about",
               "# the y axis through the apex, then by azimuth (plus its case's turn) about the axle; its",
               "# gears' z is the heel's, upright, before that turn; a pinion's ratio is its spin relative",

@@ -208,8 +208,10 @@ def pose(name: str, angle: float) -> tuple[float, float, float]:
     curve says); a planet's axis rides round with its carrier."""
     body = BODIES[name]
     x, y = body["axis"]
-    if "slide" in body:   # a rack  #[rack]
-        return x + body["slide"] * angle, y, 0.0  #[rack]
+    if "slide" in body:   # a rack, along x or its `along` direction (deg)  #[rack]
+        along = math.radians(body.get("along", 0.0))  #[rack]
+        travel = body["slide"] * angle  #[rack]
+        return x + travel * math.cos(along), y + travel * math.sin(along), 0.0  #[rack]
     if "orbit" in body:
         carrier_name, radius, start = body["orbit"]
         centre = BODIES[carrier_name]
@@ -238,8 +240,8 @@ def body_solid(name: str, angle: float) -> Solid:
     gears = []
     for gear, (z, phase) in body.get("gears", {}).items():
         spin = phase + turn
-        if "rack" in GEARS[gear]:   # a rack never turns: it slides with its body  #[rack]
-            spin = 0.0  #[rack]
+        if "rack" in GEARS[gear]:   # a rack never turns: it slides, its bar as placed  #[rack]
+            spin = body.get("bar_turn", 0.0)  #[rack]
         solid = Pos(x, y, z) * Rot(0, 0, spin) * gear_solid(gear)
         if "worm" in body:   # on its crossed axis beside its wheel  #[worm]
             solid = worm_placed(gear_solid(gear), body["worm"], spin)  #[worm]

@@ -137,13 +137,15 @@ def gear_loops(spec: GearSpec, x: float, y: float, angle: float,
     return loops
 
 
-def rack_loops(layout: Layout, gear: str, x: float, y: float) -> list[Loop]:
-    """The rack `gear` with its frame's origin at (x, y): the corner polygon of
-    gearlang.cad.solids.rack (its teeth phased against the mate by `rack_phase`), moved
-    along x by half the shear b tan(beta): the prism's section at mid-face."""
+def rack_loops(layout: Layout, gear: str, x: float, y: float, turn: float = 0.0) -> list[Loop]:
+    """The rack `gear` with its frame's origin at (x, y), its bar turned by `turn` (the
+    placement's rack_turn): the corner polygon of gearlang.cad.solids.rack (its teeth
+    phased against the mate by `rack_phase`), moved along its x by half the shear
+    b tan(beta): the prism's section at mid-face."""
     spec = layout.specs[gear]
     x0, count, shear = rack_phase(spec, layout, gear)
-    corners = np.array(rack_outline(spec, x0, count)) + [x + shear / 2, y]
+    local = np.array(rack_outline(spec, x0, count)) + [shear / 2, 0.0]
+    corners = local @ rotation(turn).T + [x, y]
     ends = zip(corners, np.roll(corners, -1, axis=0))
     return [Loop([Line((float(a[0]), float(a[1])), (float(b[0]), float(b[1])))
                   for a, b in ends if np.hypot(*(b - a)) > 1e-12])]
@@ -192,8 +194,8 @@ def layout_sections(layout: Layout, angle: float = 0.0) -> tuple[list[Section], 
         for gear in p.gears:
             if not has_outline(layout, gear):
                 continue
-            if layout.train.gears[gear].kind is GearKind.RACK:   # translated, never turned
-                loops = rack_loops(layout, gear, x, y)
+            if layout.train.gears[gear].kind is GearKind.RACK:   # slid, its bar's turn fixed
+                loops = rack_loops(layout, gear, x, y, turn)
             elif gear in layout.noncircular:
                 loops = noncircular_loops(layout.noncircular[gear], x, y, p.phase[gear] + turn)
             else:

@@ -2,23 +2,133 @@
 the operating centre distance (planets on their carrier: gearlang.cad.layout.planets;
 bevel mates about the cone apex: gearlang.cad.layout.bevel); meshing gears share a face
 plane, the gears of one body stack along its axis, and mates that would run through each
-other get planes of their own. No OCP import here.
+other get planes of their own.
+
+The racks of one pinion (`rack_slots`) take slots in turn: below the pinion, above it, then
+below and above again on a face plane of their own each pair further along the pinion's
+axis (the pinion lengthened to span them), so no two share a side of one plane. A rack
+with `at` keeps its place, on the pinion's plane and on the side the analysis reads from
+the two `at`s (kinematics/senses.rack_side); the racks without `at` take the free slots in
+the order of their meshes. No OCP import here.
 """
 
 from __future__ import annotations
 
 import math
 
+from dataclasses import dataclass
+
 from gearlang.cad.layout.bevel import place_bevel
 from gearlang.cad.layout.placement import (Layout, PairFigures, Placement, base_of, carrier_bodies,
                                            copies)
 from gearlang.cad.layout.planets import place_central, place_planet_mate, place_planets
-from gearlang.model import BodyKind, MeshKind
+from gearlang.model import BodyKind, MeshKind, Train
+
+
+@dataclass(frozen=True)
+class RackSlot:
+    """Where one rack meshes its pinion gear: face plane `plane` (0: the pinion's own, k: k
+    steps of 1.2 face widths along its axis), above or below it, `stated` by an `at`."""
+
+    pinion: str
+    plane: int
+    above: bool
+    stated: bool
+
+    @property
+    def turn(self) -> float:
+        """The bar's turn about z: teeth up (0) below the pinion, down (pi) above it."""
+        return math.pi if self.above else 0.0
+
+    @property
+    def slide(self) -> float:
+        """The direction the rack's speed is measured along: the base's +X with an `at`
+        (language.md); without one the rack's own +x, the way a positive turn of the pinion
+        drives it (v = w r, as the analysis takes a rack with no stated place)."""
+        return 0.0 if self.stated else self.turn
+
+
+def rack_slots(train: Train) -> dict[str, RackSlot]:
+    """Each rack's slot at the pinion gear of its first rack mesh: a rack with `at` on the
+    pinion's plane, above it when its pitch line lies above the pinion's stated `at`;
+    the others in mesh order take slot j = 0, 1, 2, .. (plane j // 2, below for even j,
+    above for odd), skipping the slots the stated racks hold."""
+    pinion_of: dict[str, str] = {}
+    for mesh in train.meshes:
+        if mesh.kind is MeshKind.RACK:
+            rack, pinion = (mesh.a, mesh.b) if train.gears[mesh.a].kind.value == "rack" else (mesh.b, mesh.a)
+            pinion_of.setdefault(rack, pinion)
+    out: dict[str, RackSlot] = {}
+    for pinion in dict.fromkeys(pinion_of.values()):
+        racks = [r for r, p in pinion_of.items() if p == pinion]
+        taken: set[tuple[int, bool]] = set()
+        for rack in racks:
+            base, pos = base_of(train, train.gears[rack].body)
+            if pos is None:
+                continue
+            pbase, ppos = base_of(train, train.gears[pinion].body)
+            above = ppos is not None and pbase == base and pos[1] > ppos[1]
+            out[rack] = RackSlot(pinion, 0, above, True)
+            taken.add((0, above))
+        slot = 0
+        for rack in racks:
+            if rack in out:
+                continue
+            while (slot // 2, slot % 2 == 1) in taken:
+                slot += 1
+            out[rack] = RackSlot(pinion, slot // 2, slot % 2 == 1, False)
+            slot += 1
+    return out
+
+
+def _place_rack_mate(layout: Layout, pa: Placement, pb: Placement, a_dist: float) -> None:
+    """A rack at its slot below or above its placed pinion, its pitch line `a_dist` from
+    the pinion's axis; or a pinion `a_dist` from a placed rack's pitch line, on the side
+    its teeth face (the bar's local +y)."""
+    slots = rack_slots(layout.train)
+    if pb.kind is BodyKind.RACK:
+        slot = slots.get(pb.gears[0]) if pb.gears else None
+        above = slot is not None and slot.above
+        pb.x, pb.y = pa.x, pa.y + (a_dist if above else -a_dist)
+    else:
+        pb.x = pa.x - a_dist * math.sin(pa.rack_turn)
+        pb.y = pa.y + a_dist * math.cos(pa.rack_turn)
+    pb.placed = True
+
+
+def orient_racks(layout: Layout) -> None:
+    """Every rack's bar turn and slide direction from its slot (`rack_slots`)."""
+    slots = rack_slots(layout.train)
+    for p in layout.bodies.values():
+        if p.kind is BodyKind.RACK and p.gears and p.gears[0] in slots:
+            slot = slots[p.gears[0]]
+            p.rack_turn, p.slide = slot.turn, slot.slide
+
+
+def rack_planes(layout: Layout) -> None:
+    """Racks in slots past the first plane: 1.2 pinion face widths further along the
+    pinion's axis per plane (a helical rack's teeth phased for that height by
+    gearlang.cad.layout.phases.rack_phase); the pinion lengthened to span every plane."""
+    planes: dict[str, int] = {}
+    for rack, slot in rack_slots(layout.train).items():
+        planes[slot.pinion] = max(planes.get(slot.pinion, 0), slot.plane)
+        if slot.plane == 0:
+            continue
+        step = 1.2 * layout.specs[slot.pinion].face_width
+        z0 = next(p.z[slot.pinion] for p in layout.bodies.values() if slot.pinion in p.gears)
+        for p in layout.bodies.values():
+            if rack in p.gears:
+                p.z[rack] = z0 + step * slot.plane
+    for pinion, top in planes.items():
+        if top > 0:
+            spec = layout.specs[pinion]
+            layout.specs[pinion] = spec.with_(face_width=spec.face_width * (1.2 * (top + 1) - 0.2))
 
 
 def place_axes(layout: Layout) -> None:
     """Axes: given positions first; then along meshes at the operating centre distance."""
     train = layout.train
+    orient_racks(layout)
     for p in layout.bodies.values():
         base, pos = base_of(train, p.body)
         if pos is not None and base == train.ground:
@@ -64,11 +174,7 @@ def _place_mate(layout: Layout, pa: Placement, pb: Placement, pair: PairFigures)
         place_bevel(layout, pa, pb, pair, _shaft_angle(layout, pair))
         return
     if pb.kind is BodyKind.RACK or pa.kind is BodyKind.RACK:
-        if pb.kind is BodyKind.RACK:
-            pb.x, pb.y = pa.x, pa.y - a_dist
-        else:
-            pb.x, pb.y = pa.x, pa.y + a_dist
-        pb.placed = True
+        _place_rack_mate(layout, pa, pb, a_dist)
         return
     if base_b in carriers and base_b == base_a and pa.carrier is not None:
         # a planet meshing a planet of the same carrier (double planet, Ravigneaux)

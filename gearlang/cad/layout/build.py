@@ -8,7 +8,7 @@ import here.
 
 from __future__ import annotations
 
-from gearlang.cad.layout.axes import place_axes, place_faces, stack_groups
+from gearlang.cad.layout.axes import place_axes, place_faces, rack_planes, stack_groups
 from gearlang.cad.layout.bevel import bevel_cones, bevel_face_widths, bevel_ratios, heel_notes
 from gearlang.cad.layout.harmonic import strain_waves
 from gearlang.cad.layout.mapping import gear_spec
@@ -54,6 +54,7 @@ def build_layout(train: Train, analysis: object = None) -> Layout:
     specs.update(bevel_face_widths(train, specs, layout.cones))
     layout.notes.extend(heel_notes(specs, layout.cones))
     place_faces(layout)
+    rack_planes(layout)   # a pinion's third and later racks on planes of their own
     place_axes(layout)
     stack_groups(layout)
     place_phases(layout)

@@ -120,9 +120,12 @@ def assembly_condition(layout: Layout) -> list[tuple[str, float]]:
 
 def rack_phase(spec: GearSpec, layout: object, name: str) -> tuple[float, int, float]:
     """(x0, teeth, shear) of a rack (gearlang.cad.profiles.rack's frame): x0 with
-    u_gear - u_rack = 1/2 on the contact line (the gear's -y direction); the teeth, at
-    least 3; the shear over the face, b tan(beta) of the mate (the solid and the flat
-    export both use it)."""
+    u_gear - u_rack = 1/2 on the contact line (the gear's direction rack_turn - pi/2, its
+    -y for a rack below it), measured from the foot of the gear's axis on the bar's local
+    x (0 for a rack the layout placed; an `at` may put it elsewhere) and moved along x by
+    dz tan(beta) for a bar dz above the gear's bottom face (a rack on a plane of its own);
+    the teeth, at least 3; the shear over the face, b tan(beta) of the mate (the solid and
+    the flat export both use it)."""
     train = layout.train  # type: ignore[attr-defined]
     for mesh in train.meshes:
         if name in (mesh.a, mesh.b):
@@ -132,8 +135,12 @@ def rack_phase(spec: GearSpec, layout: object, name: str) -> tuple[float, int, f
         return 0.0, max(spec.teeth, 3), 0.0
     ms = layout.specs[mate]  # type: ignore[attr-defined]
     pg = next(p for p in layout.bodies.values() if mate in p.gears)  # type: ignore[attr-defined]
-    u_gear = ((-math.pi / 2 - pg.phase[mate]) * ms.teeth / (2 * math.pi)) % 1.0
+    pr = next(p for p in layout.bodies.values() if name in p.gears)  # type: ignore[attr-defined]
+    turn = pr.rack_turn
+    u_gear = ((turn - math.pi / 2 - pg.phase[mate]) * ms.teeth / (2 * math.pi)) % 1.0
     pitch = math.pi * spec.transverse_module
-    x0 = -pitch * ((u_gear - 0.5) % 1.0)
+    foot = (pg.x - pr.x) * math.cos(turn) + (pg.y - pr.y) * math.sin(turn)
+    foot += (pr.z.get(name, 0.0) - pg.z.get(mate, 0.0)) * math.tan(ms.helix)
+    x0 = -pitch * ((u_gear - 0.5 - foot / pitch) % 1.0)
     shear = spec.face_width * math.tan(ms.helix)
     return x0, max(spec.teeth, 3), shear

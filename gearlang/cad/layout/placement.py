@@ -64,6 +64,10 @@ class Placement:
     placed: bool = False
     orient: Orientation | None = None  # placed by a bevel mesh: turned about the common apex
     turn: Callable[[float], float] | None = None  # a turn not linear in the input angle
+    rack_turn: float = 0.0  # a rack: its bar turned about z (rad), teeth along its local +y
+                            # toward its pinion: 0 below the pinion, pi above it
+    slide: float = 0.0      # a rack: the direction (rad from the base's +X) its speed, the
+                            # analysis' v, is measured along (gearlang.cad.layout.axes.rack_slots)
 
 
 @dataclass
@@ -85,8 +89,9 @@ class Layout:
     worms: dict = field(default_factory=dict)   # worm gear -> layout.worm.WormPair
 
     def pose(self, angle: float) -> dict[str, tuple[float, float, float]]:
-        """(x, y, rotation) of every body instance at input angle `angle` (rad); racks
-        translate along x by their ratio (mm/rad) instead of turning."""
+        """(x, y, rotation) of every body instance at input angle `angle` (rad); a rack
+        slides by its ratio (mm/rad) along its `slide` direction instead of turning, its
+        rotation the fixed `rack_turn` of its bar."""
         out = {}
         for p in self.bodies.values():
             x, y = p.x, p.y
@@ -96,7 +101,8 @@ class Layout:
                 x = c.x + p.orbit_radius * math.cos(orbit)
                 y = c.y + p.orbit_radius * math.sin(orbit)
             if p.kind is BodyKind.RACK:
-                out[p.name] = (x + p.ratio * MM * angle, y, 0.0)
+                travel = p.ratio * MM * angle
+                out[p.name] = (x + travel * math.cos(p.slide), y + travel * math.sin(p.slide), p.rack_turn)
             else:
                 out[p.name] = (x, y, p.ratio * angle if p.turn is None else p.turn(angle))
         return out

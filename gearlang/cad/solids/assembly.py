@@ -139,7 +139,7 @@ def gear_instance(layout: Layout, p: Placement, gear: str, x: float, y: float, t
             cache.solids[key] = noncircular_solid(key)
         return placed(cache.solids[key], x, y, p.z[gear], p.phase[gear] + turn)
     if layout.train.gears[gear].kind is GearKind.RACK:
-        return placed(rack_solid(spec, layout, gear), x, y, p.z[gear], 0.0)
+        return placed(rack_solid(spec, layout, gear), x, y, p.z[gear], turn)   # the bar's rack_turn
     return placed(cache.gear(spec, gear), x, y, p.z[gear], p.phase[gear] + turn)
 
 
