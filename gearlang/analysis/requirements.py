@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import sympy
 
 from gearlang.analysis.measures import READERS, Unavailable, read_constraints, read_pairs
-from gearlang.analysis.requirement_hints import failed_help
+from gearlang.analysis.requirement_hints import failed_help, undecided_help
 from gearlang.diagnostics import Diagnostic, Label, did_you_mean, error, warning
 from gearlang.model import CHECK_NAMES, MEASURE_NAMES, Measure, Requirement, Train
 from gearlang.source import Span
@@ -257,7 +257,7 @@ def _compare(requirement: Requirement, train: Train, analysis: Any) -> tuple[Req
                                 f"requirement `{text}` cannot be decided"
                                 + (f": it depends on {', '.join(f'`{f}`' for f in free)}" if free else ""),
                                 requirement.span, notes=(detail,),
-                                help="give the parameters values (`param Ns = 24`) to decide it" if free
+                                help=undecided_help(train, left, right, op, tolerance, _holds) if free
                                 else "the comparison is too close to call exactly; loosen it with `+- tol`")]
     return result, []
 
