@@ -28,8 +28,13 @@ would; `gearlang check --deny warnings` exits 1 on warnings too (for CI).
 """.rstrip()
 
 
+LONGEST = 600
+"""A UI case longer than this is shown cut, and said to be; the rest are shown whole."""
+
+
 def front_end_sections() -> list[tuple[str, str]]:
-    """(code, markdown) for each UI case, the case's own snippet and golden output."""
+    """(code, markdown) for each code's first UI case: the whole case and its golden
+    output (a case over LONGEST characters: its start, marked as cut, outside a gear block)."""
     out: dict[str, str] = {}
     for case in sorted((ROOT / "tests" / "ui").glob("*.gear")):
         golden = case.with_suffix(".stderr")
@@ -41,11 +46,16 @@ def front_end_sections() -> list[tuple[str, str]]:
             continue
         code, message = match.group(2), match.group(3)
         snippet = case.read_text(encoding="utf-8").rstrip()
-        if len(snippet) > 600:
-            snippet = snippet[:200] + " ..."
-            rendered = "\n".join(line[:160] for line in rendered.splitlines()) + "\n"
+        relative = case.relative_to(ROOT).as_posix()
+        if len(snippet) > LONGEST:   # said to be cut, in a block that is not gear code
+            shown = (f"The case, `{relative}`, is {len(snippet)} characters long; it begins:\n\n"
+                     f"```text\n{snippet[:200]} [... cut]\n```")
+            rendered = "\n".join(line if len(line) <= 160 else line[:160] + " [... cut]"
+                                  for line in rendered.splitlines()) + "\n"
+        else:
+            shown = f"```gear\n{snippet}\n```"
         out[code] = (f"### `{code}`\n\n{match.group(1)}: {message}\n\n"
-                     f"```gear\n{snippet}\n```\n\n```text\n{rendered.rstrip()}\n```\n")
+                     f"{shown}\n\n```text\n{rendered.rstrip()}\n```\n")
     return sorted(out.items())
 
 
