@@ -8,6 +8,7 @@ re-derives a number is caught without trusting the kinematics code.
 from __future__ import annotations
 
 import re
+from pathlib import Path
 import xml.etree.ElementTree as ET
 from html.parser import HTMLParser
 
@@ -216,3 +217,60 @@ def test_a_markdown_title_escapes_the_file_name() -> None:
     from gearlang.report.render.md import _plain
 
     assert _plain("Train `a<b>` (we&ird <n>.gear)") == "Train `a<b>` (we&amp;ird &lt;n&gt;.gear)"
+
+
+
+ROOT = Path(__file__).resolve().parent.parent
+_RULE = re.compile(r"(?<!\\)\|")
+"""A column rule of the text report: a `|` not escaped as `\\|`."""
+
+
+def _text_tables(text: str) -> list[list[list[str]]]:
+    """Each table of a text report as its lines' cells (the header first), split at the
+    unescaped rules and unescaped; the rule under the header left out."""
+    tables: list[list[list[str]]] = []
+    inside = False
+    for line in text.splitlines():
+        if not line.startswith("  |"):
+            inside = False
+            continue
+        if not inside:
+            tables.append([])
+            inside = True
+        if line.startswith("  |-"):
+            continue
+        cells = _RULE.split(line)
+        assert cells[0] == "  " and cells[-1] == "", line
+        tables[-1].append([c.strip().replace(r"\|", "|") for c in cells[1:-1]])
+    return tables
+
+
+def test_a_bar_in_a_text_table_cell_keeps_the_columns() -> None:
+    """A description with `|` (and one long enough to wrap, a `|` at the wrap) stays in its
+    column: every line splits into the header's three columns, and the cells read back."""
+    long = "x" * 54 + " |y| " + "z" * 20   # 79 characters; 58 to the `|y|`: wraps after the x's (CELL_WIDTH 56)
+    section = Section("Pairs").table(("symbol", "description", "value"),
+                                     [("a_w", "centre distance | working", 1), ("e", long, 2)])
+    [rows] = _text_tables(render_text(Derivation("t", [section])))
+    assert all(len(r) == 3 for r in rows), rows
+    assert rows[0] == ["symbol", "description", "value"]
+    assert rows[1] == ["a_w", "centre distance | working", "1"]
+    assert rows[2:] == [["e", "x" * 54, "2"], ["", "|y| " + "z" * 20, ""]]
+
+
+def test_a_bar_in_a_file_name_keeps_the_notes_table(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """End to end: the seed planetary saved as `a|b.gear` warns (tip-interference); its
+    notes table names the file in the `at` column, and every table keeps its columns."""
+    import gearlang
+    from gearlang.report import report
+
+    monkeypatch.chdir(tmp_path)
+    spec = Path("a|b.gear")
+    spec.write_text((ROOT / "examples" / "seed" / "planetary.gear").read_text(encoding="utf-8"),
+                    encoding="utf-8")
+    tables = _text_tables(report(gearlang.analyze(spec), "text", str(spec)))
+    for rows in tables:
+        assert all(len(r) == len(rows[0]) for r in rows), rows
+    [notes] = [t for t in tables if t[0] == ["severity", "code", "message", "at"]]
+    named = [r for r in notes[1:] if r[0]]   # a wrapped message continues on rows of its own
+    assert named and all("a|b.gear:" in r[3] for r in named), notes

@@ -34,16 +34,25 @@ CELL_WIDTH = 56
 """Cells wider than this wrap onto more lines, so tables stay near the page width."""
 
 
+def _escape(text: str) -> str:
+    """A cell's text with each `|` written `\\|`, as the Markdown report does: a `|` of the
+    text (a description, a file name) never reads as a column rule."""
+    return text.replace("|", "\\|")
+
+
 def _wrap(text: str) -> list[str]:
+    """A cell's lines, wrapped at CELL_WIDTH (before escaping, so no escape is split)."""
     if len(text) <= CELL_WIDTH:
-        return [text]
-    return textwrap.wrap(text, CELL_WIDTH, break_long_words=True, break_on_hyphens=False) or [""]
+        return [_escape(text)]
+    lines = textwrap.wrap(text, CELL_WIDTH, break_long_words=True, break_on_hyphens=False) or [""]
+    return [_escape(line) for line in lines]
 
 
 def _table_lines(table: Table) -> list[str]:
     cells = [[_wrap(cell_text(c)) for c in row] for row in table.rows]
+    header = [_escape(h) for h in table.header]
     widths = [max([len(h)] + [len(line) for r in cells for line in r[i]])
-              for i, h in enumerate(table.header)]
+              for i, h in enumerate(header)]
 
     def line(items: list[str]) -> str:
         return "  | " + " | ".join(t.ljust(w) for t, w in zip(items, widths)) + " |"
@@ -52,7 +61,7 @@ def _table_lines(table: Table) -> list[str]:
     out = []
     if table.caption:
         out.append("  " + table.caption)
-    out.append(line(list(table.header)))
+    out.append(line(header))
     out.append(rule)
     for row in cells:
         height = max(len(c) for c in row)
