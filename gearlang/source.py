@@ -18,21 +18,27 @@ class SourceFile:
     path: str
     text: str
     _line_starts: tuple[int, ...] = field(default=(), repr=False, compare=False)
+    bom: bool = False
+    """The text opened with a byte-order mark: it stays as the blank at offset 0, so offsets
+    are those of the text as given (an editor's buffer, the LSP), but it is no column: line
+    1's columns and text are those of the same file read from disk (utf-8-sig drops it)."""
 
     @staticmethod
     def from_text(text: str, path: str = "<string>") -> "SourceFile":
         """A lone `\r` (classic Mac OS line ends) is a line break, as for editors and the
         LSP; it becomes `\n`, one character for one, so offsets and columns do not move.
-        A byte-order mark opening the text (read by hand with encoding="utf-8") is blank
-        space, as it is when gearlang reads the file itself (utf-8-sig)."""
+        A byte-order mark opening the text (read by hand with encoding="utf-8", or an editor's
+        buffer) is blank space, and no column (`bom`), as when gearlang reads the file itself
+        (utf-8-sig)."""
         text = _LONE_CR.sub("\n", text)
-        if text.startswith("\ufeff"):
+        bom = text.startswith("\ufeff")
+        if bom:
             text = " " + text[1:]
         starts = [0]
         for index, char in enumerate(text):
             if char == "\n":
                 starts.append(index + 1)
-        return SourceFile(path, text, tuple(starts))
+        return SourceFile(path, text, tuple(starts), bom)
 
     @staticmethod
     def read(path: Path | str, display: str | None = None) -> "SourceFile":
@@ -46,15 +52,26 @@ class SourceFile:
         """1-based line and column (in characters) of an offset."""
         offset = max(0, min(offset, len(self.text)))
         line = bisect.bisect_right(self._line_starts, offset) - 1
-        return line + 1, offset - self._line_starts[line] + 1
+        column = offset - self._line_starts[line] + 1
+        return line + 1, column - 1 if self.bom and line == 0 and offset > 0 else column
 
     def line_text(self, line: int) -> str:
-        """The text of a 1-based line, without its newline."""
+        """The text of a 1-based line, without its newline (nor a byte-order mark)."""
+        text = self.raw_line(line)
+        return text[1:] if self.bom and line == 1 else text
+
+    def raw_line(self, line: int) -> str:
+        """The text of a 1-based line as given, a byte-order mark kept as its blank."""
         if line < 1 or line > len(self._line_starts):
             return ""
         start = self._line_starts[line - 1]
         end = self.text.find("\n", start)
         return self.text[start : end if end >= 0 else len(self.text)].rstrip("\r")
+
+    @property
+    def original(self) -> str:
+        """The text as given, its byte-order mark restored: what the caches key it by."""
+        return "\ufeff" + self.text[1:] if self.bom else self.text
 
     def span(self, start: int, end: int) -> "Span":
         line, col = self.line_col(start)

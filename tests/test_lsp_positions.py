@@ -48,3 +48,17 @@ def test_a_cursor_is_carried_back_across_one_edit() -> None:
     assert unchanged_offset(old, grown, len(grown) - 1) is None   # at `gs.`, in the new text
     assert edit_start(old, grown) == len(old)
     assert unchanged_offset(old, old, 5) == 5
+
+
+@pytest.mark.parametrize("name, units", [("utf-16", 1), ("utf-8", 3), ("utf-32", 1)])
+def test_a_byte_order_mark_is_a_character_to_the_client(encoding, name: str, units: int) -> None:
+    """An editor's buffer that opens with a BOM holds it as a character (1 UTF-16 unit,
+    3 UTF-8 bytes, 1 code point) while gearlang's column leaves it out: `zz` is at column
+    15 of line 1 (after `param a = 3 + `, 14 characters), and at 14 + the BOM's units of
+    the client's line 0."""
+    encoding(name)
+    source = SourceFile.from_text("\ufeffparam a = 3 + zz\n")
+    at = source.text.index("zz")
+    assert source.line_col(at) == (1, 15)
+    assert position(source, at) == types.Position(0, units + 14)
+    assert offset(source, types.Position(0, units + 14)) == at

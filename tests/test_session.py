@@ -209,3 +209,41 @@ def test_a_requirement_is_quoted_as_now_written() -> None:
         (fresh,) = [d for d in analyze(edited).diagnostics if d.code == "requirement-failed"]
         assert failed.message == fresh.message
         assert result.trains[0].requirements[0].text == analyze(edited).trains[0].requirements[0].text
+
+
+BOM_TEXT = "param a = 3 + zz\nparam b = yy\n"
+"""Two unknown names: `zz` after the 14 characters `param a = 3 + ` (line 1, column 15),
+`yy` after the 10 of `param b = ` (line 2, column 11)."""
+
+
+def test_a_byte_order_mark_in_a_buffer_is_no_column(tmp_path: Path) -> None:
+    """The same text with a BOM, compiled from disk (utf-8-sig drops it) and given to the
+    session as an unsaved buffer (the editor keeps it), is diagnosed at the same places:
+    the hand-counted columns, and the same rendered lines and carets."""
+    from gearlang.diagnostics.render import render_all
+    from gearlang.frontend import compile_file
+
+    path = tmp_path / "bom.gear"
+    path.write_bytes(b"\xef\xbb\xbf" + BOM_TEXT.encode("utf-8"))
+    on_disk = compile_file(str(path)).diagnostics
+    session = Session()
+    session.update(path.as_uri(), "\ufeff" + BOM_TEXT)
+    in_buffer = session.compile(str(path)).diagnostics
+
+    def places(found) -> list[tuple[str, int, int]]:
+        return [(d.span.text, d.span.line, d.span.column) for d in found]
+
+    assert places(on_disk) == [("zz", 1, 15), ("yy", 2, 11)]
+    assert places(in_buffer) == places(on_disk)
+    assert render_all(in_buffer, colour=False) == render_all(on_disk, colour=False)
+
+
+def test_a_buffer_with_a_bom_is_not_the_same_text_with_a_blank(tmp_path: Path) -> None:
+    """A BOM is kept as a blank at offset 0, so a leading space is the same text: the
+    caches tell them apart (a space is a column, a BOM is not)."""
+    path = tmp_path / "main.gear"
+    session = Session()
+    session.update(path, " " + BOM_TEXT)
+    assert [d.span.column for d in session.check(str(path))] == [16, 11]
+    session.update(path, "\ufeff" + BOM_TEXT)
+    assert [d.span.column for d in session.check(str(path))] == [15, 11]

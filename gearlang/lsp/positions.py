@@ -64,16 +64,24 @@ def edit_start(old: str, new: str) -> int:
     return prefix
 
 
+def _client_line(source: SourceFile, line: int) -> str:
+    """A line as the client holds it: a byte-order mark opening the text is a character
+    there (gearlang's columns leave it out, SourceFile.bom), counted in its own units."""
+    text = source.raw_line(line)
+    return "\ufeff" + text[1:] if source.bom and line == 1 else text
+
+
 def position(source: SourceFile, offset: int) -> types.Position:
     """The LSP position of a character offset."""
-    line, column = source.line_col(offset)
-    return types.Position(line - 1, _units(source.line_text(line)[: column - 1]))
+    line = source.line_col(offset)[0]
+    within = max(0, min(offset, len(source.text))) - _line_start(source, line)
+    return types.Position(line - 1, _units(_client_line(source, line)[:within]))
 
 
 def offset(source: SourceFile, at: types.Position) -> int:
     """The character offset of an LSP position (clamped to the text)."""
     line = min(max(at.line + 1, 1), source.line_count)
-    text = source.line_text(line)
+    text = _client_line(source, line)
     units = 0
     for index, char in enumerate(text):
         if units >= at.character:

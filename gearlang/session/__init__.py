@@ -274,14 +274,14 @@ class Session:
             analysed = analyze_model(model, chosen, kinematics=self._kinematics_of(sources, pairs, keys),
                                      hook=self._checks_of(sources, pairs, keys))
             if content is not None:
-                texts = {path: source.text for path, source in sources.items()}
+                texts = {path: source.original for path, source in sources.items()}
                 self._contents.put(content, _Analysed(model, texts, analysed))
         return AnalysisResult(model, list(analysed.trains),
                               list(compilation.diagnostics) + list(analysed.diagnostics))
 
     def tree(self, source: SourceFile) -> ast.File:
         """The parse tree of `source`, parsed once per (name, text, limits)."""
-        key = (source.path, digest(source.text), current())
+        key = (source.path, digest(source.original), current())
         cached = self._trees.get(key)
         if cached is None:
             try:
@@ -297,7 +297,7 @@ class Session:
         """`analyze_train`, from the cache when a train of the same kinematic content (spans
         and KINEMATICS_IGNORE aside) was analysed: a face width or a requirement edited
         costs the other rooms' checks only. Only a wholly symbolic answer is kept."""
-        texts = {path: source.text for path, source in sources.items()}
+        texts = {path: source.original for path, source in sources.items()}
 
         def kinematics(train: Train, budget: TrainBudget) -> TrainAnalysis:
             content = _content(keys, train, KINEMATICS_IGNORE)
@@ -312,7 +312,7 @@ class Session:
         """Run a room's check (analysis.api.run_hooks), from the cache when it is in
         HOOK_IGNORE and a train equal in what it reads was checked: its (items, diagnostics)
         moved onto this train's spans."""
-        texts = {path: source.text for path, source in sources.items()}
+        texts = {path: source.original for path, source in sources.items()}
 
         def check(slot: str, function: Any, train: Train, analysis: TrainAnalysis) -> tuple:
             ignore = HOOK_IGNORE.get(slot)
@@ -375,7 +375,7 @@ def _fingerprint(files: list[LoadedFile]) -> tuple:
     """What an elaboration depends on: each file's name, text and folder, and which file
     each of its imports resolved to (as an index into `files`)."""
     index = {id(f): i for i, f in enumerate(files)}
-    return tuple((f.source.path, digest(f.source.text), str(f.folder),
+    return tuple((f.source.path, digest(f.source.original), str(f.folder),
                   tuple((decl.dotted, index[id(target)]) for decl, target in f.imports))
                  for f in files)
 
@@ -385,7 +385,7 @@ def _finding(d: Diagnostic) -> tuple:
     and so is any change of what it shows (its line and column, help, notes, labels) or of
     the text it points into (a file that fails to parse is in no LoadedFile)."""
     return (json.dumps(d.to_json(), sort_keys=True), d.span.start if d.span else None,
-            digest(d.span.source.text) if d.span else None)
+            digest(d.span.source.original) if d.span else None)
 
 
 def _reused(store: Any, key: Hashable | None, train: Train, texts: dict, sources: dict,

@@ -294,8 +294,8 @@ def transplant(result: Any, old_model: object, new_model: object,
         source = new_sources.get(path)
         if source is None:
             raise Unmappable(f"{path} is no longer loaded")
-        if source.text != text:
-            moves[path] = offset_map(text, source.text, edited)
+        if source.original != text:
+            moves[path] = offset_map(text, source.original, edited)
     walked = None if pairs is None else pairs.get((id(old_model), id(new_model)))
     if walked is None or walked[0] is not old_model or walked[1] is not new_model:
         walked = (old_model, new_model, {}, {})   # the models held: their ids stay theirs
