@@ -93,10 +93,13 @@ def _roots(expr: Expr, symbol: sympy.Symbol) -> tuple[list[Expr], list[Expr]] | 
         if part.free_symbols - {symbol} or not part.is_polynomial(symbol):
             return None
         if symbol in part.free_symbols:
-            poly = sympy.Poly(part, symbol)
-            if poly.degree() > MAX_DEGREE:
+            try:
+                poly = sympy.Poly(part, symbol)
+                if poly.degree() > MAX_DEGREE:
+                    return None
+                roots += [r for r in sympy.real_roots(poly) if r > 0]
+            except (sympy.PolynomialError, NotImplementedError, TypeError):   # a float coefficient, ...
                 return None
-            roots += [r for r in sympy.real_roots(poly) if r > 0]
     return out
 
 
