@@ -354,7 +354,8 @@ class Train:
     # so diagnostics about a component's member can point at the call too
     origins: dict[str, tuple[Span, ...]] = field(default_factory=dict, compare=False)
     search: Search | None = None  # the `search { ... }` block, for `gearlang search`
-    _cache: dict[str, object] = field(default_factory=dict, init=False, compare=False, repr=False)
+    _cache: dict[str, dict[sympy.Symbol, Expr]] = field(   # "bindings": bindings()
+        default_factory=dict, init=False, compare=False, repr=False)
 
     def states_of(self, block: Analysis) -> tuple[str, ...]:
         """The states a block takes its ratios in: those it lists; every state of the train
@@ -405,7 +406,7 @@ class Train:
         if expr is None or not isinstance(expr, sympy.Basic):
             return expr
         bindings = self._cache.get("bindings") or self.bindings()
-        return expr.xreplace(bindings)  # type: ignore[arg-type]
+        return expr.xreplace(bindings)
 
     def bound(self) -> "Train":
         """This train with every parameter value substituted (free symbols stay)."""

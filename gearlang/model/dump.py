@@ -63,8 +63,8 @@ def dump_train(train: "Train") -> str:
             + ([("diameter_factor", g.diameter_factor)] if g.diameter_factor is not None else [])))
     for j in train.joints:
         out.append(_line(f"  {j.kind.value} {j.body} -> {j.base}", [("at", j.position)]))
-    for j in train.joins:
-        out.append(f"  join {', '.join(j.bodies)}")
+    for join in train.joins:
+        out.append(f"  join {', '.join(join.bodies)}")
     for m in train.meshes:
         pairs: list[tuple[str, object]] = [("kind", m.kind), ("backlash", m.backlash),
                                            ("center_distance", m.center_distance),
