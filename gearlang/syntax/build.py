@@ -28,7 +28,9 @@ class Builder:
             return self.source.span(0, 0)
         return self.source.span(meta.start_pos, meta.end_pos)
 
-    def name(self, token: Token) -> ast.Name:
+    def name(self, token: Token | Tree) -> ast.Name:
+        """The name a token spells. A tree's children are tokens or trees to lark's types; the
+        grammar, not they, says which child is a token, so every child is taken here."""
         return ast.Name(str(token), self.span(token))
 
     def ref(self, tree: Tree) -> ast.Ref:
@@ -43,7 +45,7 @@ class Builder:
         return self.ref(child)
 
     @staticmethod
-    def string(token: Token | None) -> str | None:
+    def string(token: Token | Tree | None) -> str | None:
         if token is None:
             return None
         text = str(token)[1:-1]
@@ -202,7 +204,7 @@ class Builder:
     def s_joint_stmt(self, t: Tree) -> ast.JointStmt:
         kind = self.name(t.children[0].children[0])
         refs = [c for c in t.children[1:] if isinstance(c, Tree) and c.data == "ref"]
-        position = None
+        position: tuple[ast.Expr, ...] | None = None
         for c in t.children[1:]:
             if isinstance(c, Tree) and c.data == "position":
                 position = (self.expr(c.children[0]),)
@@ -346,7 +348,7 @@ class Builder:
             return ast.ListExpr(tuple(self.expr(c) for c in node.children if c is not None), span)
         raise InternalError(f"no AST builder for expression {kind}")
 
-    def _quantity(self, token: Token, span: Span) -> ast.Quantity:
+    def _quantity(self, token: Token | Tree, span: Span) -> ast.Quantity:
         text = str(token)
         index = 0
         while index < len(text) and (text[index].isdigit() or text[index] == "."):

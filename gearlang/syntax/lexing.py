@@ -34,13 +34,13 @@ class _Keywords:
         return token
 
 
-def _scanned(lexer: BasicLexer) -> tuple[list[Any], dict[str, _Keywords]] | None:
+def _scanned(lexer: BasicLexer) -> tuple[list[Any], dict[str, Callable[[Token], Token]]] | None:
     """The terminals `lexer`'s scanner would hold and its keyword callbacks, as lark's
     `_create_unless` makes them, without compiling anything; None when a keyword has flags
     (a case-insensitive one is not a plain lookup)."""
     strings = [t for t in lexer.terminals if isinstance(t.pattern, PatternStr)]
     embedded: set[str] = set()
-    callbacks: dict[str, _Keywords] = {}
+    callbacks: dict[str, Callable[[Token], Token]] = {}   # lark's BasicLexer.callback
     for retok in (t for t in lexer.terminals if isinstance(t.pattern, PatternRE)):
         types: dict[str, str] = {}
         regexp = retok.pattern.to_regexp()
@@ -85,9 +85,10 @@ def share_scanners(parser: Any) -> int:
         return 0
     root = lexer.root_lexer
     needed = ("terminals", "user_callbacks", "_scanner", "re", "g_regex_flags")
-    lexers = {id(each): each for each in lexer.lexers.values()}.values()
-    if not all(isinstance(each, BasicLexer) and all(hasattr(each, n) for n in needed)
-               for each in [root, *lexers]):
+    unique = {id(each): each for each in lexer.lexers.values()}.values()
+    lexers = [each for each in unique if isinstance(each, BasicLexer)]
+    if not isinstance(root, BasicLexer) or len(lexers) < len(unique) or not all(
+            all(hasattr(each, n) for n in needed) for each in [root, *lexers]):
         return 0
     if root.user_callbacks or root._scanner is not None:
         return 0
