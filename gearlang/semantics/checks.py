@@ -274,7 +274,8 @@ def _literal(key: str, value: sympy.Expr) -> str:
     return f"{number:.10g}{'mm' if key == 'module' else 'deg'}"
 
 
-def _same(train, mesh, a: m.Gear, b: m.Gear, key: str, va, vb, diagnostics: Diagnostics) -> None:
+def _same(train, mesh, a: m.Gear, b: m.Gear, key: str, va, vb,
+          diagnostics: Diagnostics | InstanceDiagnostics) -> None:
     na, nb = _number(train, va), _number(train, vb)
     if na is None or nb is None or na == nb or sympy.simplify(na - nb) == 0:
         return

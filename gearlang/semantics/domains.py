@@ -73,7 +73,7 @@ def build_domain(decl: ast.ParamDecl, evaluate: Evaluator, diagnostics: Diagnost
             label=f"this is {kind_word(odd.kind)}", labels=(Label(items[0].span, f"{kind_word(items[0].kind)}"),),
             help=f"list numbers of one kind, e.g. `param {name} in [1.5mm, 2mm, 2.5mm]`"))
         return None
-    unique = tuple(dict.fromkeys(i.expr for i in items))  # type: ignore[misc]
+    unique = tuple(dict.fromkeys(i.expr for i in items))
     return m.Domain("items", None, None, unique, items[0].kind, dom.span)
 
 

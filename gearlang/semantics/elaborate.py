@@ -70,7 +70,7 @@ class TrainElaborator:
     # ------------------------------------------------------------ one scope
     def _scope(self, ctx: Context, stmts: tuple, acc: Accumulator) -> None:
         saved = self.diagnostics
-        self.diagnostics = ctx.diagnostics  # type: ignore[assignment]
+        self.diagnostics = ctx.diagnostics
         try:
             self._scope_body(ctx, stmts, acc)
         finally:
@@ -440,7 +440,7 @@ class TrainElaborator:
         for draft in acc.gears:
             ctx = draft.ctx
             builder = GearBuilder(
-                ctx.diagnostics, Evaluator(ctx.lookup_value, ctx.diagnostics, ctx.value_names),  # type: ignore[arg-type]
+                ctx.diagnostics, Evaluator(ctx.lookup_value, ctx.diagnostics, ctx.value_names),
                 ctx.settings, ctx.file_scope.lookup_tooth_system,
                 ctx.file_scope.tooth_system_names, default)
             gears[draft.qualified] = builder.build(draft.decl, draft.qualified, draft.body,

@@ -43,6 +43,14 @@ class Value:
     def ok(self) -> bool:
         return self.kind != "error"
 
+    @property
+    def scalar(self) -> sympy.Expr:
+        """`expr` of a single value: read only where the kind has been checked (`_scalar`,
+        `expect_kind`, a kind compared), which a list's never passes."""
+        if isinstance(self.expr, tuple):
+            raise TypeError(f"a list read as a single value at {self.span}")
+        return self.expr
+
 
 def poison(span: Span) -> Value:
     return Value(sympy.Integer(0), "error", span)
@@ -117,13 +125,13 @@ class Evaluator:
         operand = self(node.operand, depth)
         if not operand.ok or not self._scalar(operand):
             return poison(node.span)
-        return Value(-operand.expr if node.op == "-" else operand.expr, operand.kind, node.span)
+        return Value(-operand.scalar if node.op == "-" else operand.expr, operand.kind, node.span)
 
     def _Binary(self, node: ast.Binary, depth: int) -> Value:
         left, right = self(node.left, depth), self(node.right, depth)
         if not (left.ok and right.ok) or not (self._scalar(left) and self._scalar(right)):
             return poison(node.span)
-        a, b = left.expr, right.expr
+        a, b = left.scalar, right.scalar
         if node.op in "+-":
             kind = self._same_kind(left, right, node)
             if kind is None:
@@ -153,13 +161,13 @@ class Evaluator:
                 bad.span, label=f"this is {kind_word(bad.kind)}",
                 help="raise plain numbers only; write lengths as products"))
             return poison(node.span)
-        exponent = right.expr
+        exponent = right.scalar
         if exponent.is_number and (abs(exponent) > current().exponent):
             self.diagnostics.add(error(
                 "number-too-large", f"exponent {exponent} is larger than {current().exponent}",
                 right.span, help="use a smaller exponent"))
             return poison(node.span)
-        if exponent.is_number and left.expr.free_symbols and abs(exponent) > current().symbolic_exponent:
+        if exponent.is_number and left.scalar.free_symbols and abs(exponent) > current().symbolic_exponent:
             self.diagnostics.add(error(
                 "expression-too-complex", f"a parameter raised to the power {exponent}",
                 node.span, label="too large a power of a symbol",
@@ -179,7 +187,7 @@ class Evaluator:
             self.diagnostics.add(error("domain-error", "0^0 has no agreed value", node.span,
                                        help="write the value you mean (1, usually)"))
             return poison(node.span)
-        return self._checked(Value(left.expr ** exponent, "count", node.span))
+        return self._checked(Value(left.scalar ** exponent, "count", node.span))
 
     def _Call(self, node: ast.Call, depth: int) -> Value:
         name = node.func.text
@@ -214,7 +222,7 @@ class Evaluator:
                 f"not {kind_word(arg.kind)}", arg.span, label=f"this is {kind_word(arg.kind)}",
                 help=f"pass {kind_word(accepts[0])} to `{name}`"))
             return poison(node.span)
-        if name in ("log", "sqrt") and arg.expr.is_number and arg.expr.is_negative:
+        if name in ("log", "sqrt") and arg.scalar.is_number and arg.scalar.is_negative:
             self.diagnostics.add(error("domain-error", f"`{name}` of a negative number",
                                        arg.span, help="pass a positive number"))
             return poison(node.span)

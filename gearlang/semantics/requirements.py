@@ -189,7 +189,7 @@ class RequirementBuilder:
                     return None
                 options.append((arg.name.text, value))
             else:
-                expr = arg.expr  # type: ignore[union-attr]
+                expr = arg.expr
                 if isinstance(expr, ast.NameExpr) and self.ctx.lookup_value(expr.ref) is None:
                     member = self.ctx.resolve(expr.ref, ("body", "gear", "ground", "instance"))
                     if member is None:

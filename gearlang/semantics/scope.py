@@ -93,6 +93,7 @@ class ScopeBuilder:
             return self._done[key]
         scope = FileScope(loaded)
         self._done[key] = scope
+        decl: ast.Decl   # each import's, then each declaration of the file in turn
         for decl, target in loaded.imports:
             imported = self.build(target)
             if decl.alias is not None:
@@ -206,10 +207,10 @@ class ScopeBuilder:
                 continue
             value = evaluate(expr)
             if expect_kind(value, kinds[key], f"`{key}`", self.diagnostics, examples[key]):
-                if value.expr.is_number and value.expr < 0:
+                if value.scalar.is_number and value.scalar < 0:
                     self.diagnostics.add(error("negative-value", f"`{key}` must not be negative",
                                                value.span, help=f"write e.g. `{examples[key]}`"))
                     continue
-                fields[key] = value.expr
+                fields[key] = value.scalar
         return ToothSystem(decl.name.text, fields["pressure_angle"], fields["addendum"],
                            fields["dedendum"], fields["root_fillet"], decl.name.span)

@@ -109,7 +109,7 @@ def build_search(block: ast.SearchBlock, ctx: Context, evaluate: Evaluator,
                                       help="keep one `keep N` line"))
                 ok = False
                 continue
-            keep = int(value.expr)  # type: ignore[arg-type]
+            keep = int(value.expr)
             continue
         reader = ObjectiveEvaluator(ctx, diagnostics, evaluate)
         value = reader(item.value)

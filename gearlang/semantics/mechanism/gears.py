@@ -115,8 +115,10 @@ class GearBuilder:
 
         def source(key: str) -> tuple[ast.Expr, Span, Setting] | None:
             if key in attrs:
-                spans[key] = attrs[key].value.span  # type: ignore[union-attr]
-                return attrs[key].value, attrs[key].value.span, own  # type: ignore[return-value]
+                node = attrs[key].value
+                assert node is not None, key   # a flag (no value) never enters attrs
+                spans[key] = node.span
+                return node, node.span, own
             setting = self.settings.get(key)
             if setting is not None:
                 spans[key] = setting.span
@@ -222,6 +224,7 @@ class GearBuilder:
                 value = self.evaluate(found)
             else:
                 setting = self.settings.get("diametral_pitch")
+                assert setting is not None   # the condition above: not own_pitch, so it is set
                 spans["diametral_pitch"] = setting.span
                 value = setting.evaluate(setting.node)
             if not expect_kind(value, _KINDS["diametral_pitch"], "`diametral_pitch`",
@@ -295,5 +298,5 @@ def _stdlib_import(name: str) -> str | None:
 def pitch_from_value(value: Value) -> sympy.Expr:
     """A diametral pitch in 1/m: `10/in` as given, a bare number read as per inch."""
     if value.kind == "count":
-        return value.expr * sympy.Rational(5000, 127)
-    return value.expr  # type: ignore[return-value]
+        return value.scalar * sympy.Rational(5000, 127)
+    return value.scalar

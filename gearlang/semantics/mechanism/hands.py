@@ -41,7 +41,7 @@ def infer_hands(gears: dict[str, m.Gear], meshes: tuple[m.Mesh, ...] | list[m.Me
         links.setdefault(b.name, []).append((a.name, opposite))
     if not any(gears[name].hand is None for name in links):
         return gears
-    hands: dict[str, m.Hand] = {name: gears[name].hand for name in links if gears[name].hand is not None}
+    hands: dict[str, m.Hand] = {name: hand for name in links if (hand := gears[name].hand) is not None}
     given = [name for name in gears if name in hands]
     unset = [name for name in gears if name in links and name not in hands]
     for start in given + unset:

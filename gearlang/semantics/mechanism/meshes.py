@@ -75,10 +75,11 @@ def build_mesh(el: Reporting, ctx: Context, s: ast.MeshStmt, evaluate: Evaluator
                 help=did_you_mean(text or "", [k.value for k in m.MeshKind])
                 or "kinds: " + ", ".join(k.value for k in m.MeshKind)))
     if given is m.MeshKind.WORM or m.GearKind.WORM in kinds:   # semantics/mechanism/worms.py
-        kind = worm_mesh_kind(el.diagnostics, s, (a[1], b[1]), given,
+        worm = worm_mesh_kind(el.diagnostics, s, (a[1], b[1]), given,
                               attrs["kind"].value if "kind" in attrs else None)
-        if kind is None:
+        if worm is None:
             return None
+        kind = worm
 
     def length(key: str) -> sympy.Expr | None:
         node = attrs[key].value if key in attrs else None
@@ -92,18 +93,18 @@ def build_mesh(el: Reporting, ctx: Context, s: ast.MeshStmt, evaluate: Evaluator
         value = where(node)
         if not expect_kind(value, ("length",), f"`{key}`", el.diagnostics, f"{written}0.1mm"):
             return None
-        if value.expr.is_number and (value.expr < 0 or (key == "center_distance" and value.expr == 0)):
+        if value.scalar.is_number and (value.scalar < 0 or (key == "center_distance" and value.scalar == 0)):
             el.diagnostics.add(error("value-out-of-range", f"`{key}` must be positive", value.span,
                                      help=f"write e.g. `{written}{'0.05mm' if key == 'backlash' else '60mm'}`"))
             return None
-        return value.expr
+        return value.scalar
 
     shaft_angle = None
     if "shaft_angle" in attrs:
         value = evaluate(attrs["shaft_angle"].value)  # type: ignore[arg-type]
         if not expect_kind(value, ("angle",), "`shaft_angle`", el.diagnostics, "shaft_angle = 90deg"):
             pass
-        elif value.expr.is_number and not (0 < value.expr < sympy.pi):
+        elif value.scalar.is_number and not (0 < value.scalar < sympy.pi):
             # the angle between the two axes (seed §1.10): 0 or 180 deg is a parallel pair
             el.diagnostics.add(error(
                 "value-out-of-range", "`shaft_angle` lies strictly between 0 and 180 degrees", value.span,
@@ -117,7 +118,7 @@ def build_mesh(el: Reporting, ctx: Context, s: ast.MeshStmt, evaluate: Evaluator
                 help="for intersecting axes write `kind = bevel`, for skew axes `kind = crossed`, "
                      "beside the `shaft_angle`"))
         else:
-            shaft_angle = value.expr
+            shaft_angle = value.scalar
     elif kind is m.MeshKind.BEVEL:
         shaft_angle = sympy.pi / 2
     carrier = None
@@ -157,24 +158,24 @@ def _losses(el: Reporting, ctx: Context, attrs: dict[str, ast.Attr],
         value = evaluate(node)
         if not expect_kind(value, ("count",), f"`{key}`", el.diagnostics, written):
             return None
-        if value.expr.is_number and key == "efficiency" and not 0 < value.expr <= 1:
+        if value.scalar.is_number and key == "efficiency" and not 0 < value.scalar <= 1:
             el.diagnostics.add(error(
                 "efficiency-out-of-range", f"a mesh efficiency lies in 0 < eta <= 1, not "
-                f"{sympy.sstr(value.expr)}", value.span,
+                f"{sympy.sstr(value.scalar)}", value.span,
                 help="write it as a fraction, e.g. `efficiency = 0.99` (not 99)"))
             return None
-        if value.expr.is_number and key == "friction" and value.expr >= 1:
+        if value.scalar.is_number and key == "friction" and value.scalar >= 1:
             el.diagnostics.add(error(
                 "value-out-of-range", f"a friction coefficient lies in 0 <= mu < 1, not "
-                f"{float(value.expr):g}", value.span,
+                f"{float(value.scalar):g}", value.span,
                 help="write the mean coefficient mu, e.g. `friction = 0.05`"))
             return None
-        if value.expr.is_number and key == "friction" and value.expr < 0:
+        if value.scalar.is_number and key == "friction" and value.scalar < 0:
             el.diagnostics.add(error(
-                "negative-friction", f"a friction coefficient cannot be negative: {float(value.expr):g}",
+                "negative-friction", f"a friction coefficient cannot be negative: {float(value.scalar):g}",
                 value.span, help="write the mean coefficient mu, e.g. `friction = 0.05`"))
             return None
-        return value.expr
+        return value.scalar
 
     if "efficiency" in attrs:
         return number(attrs["efficiency"].value, "efficiency", "efficiency = 0.99"), None  # type: ignore[arg-type]
@@ -186,12 +187,12 @@ def _losses(el: Reporting, ctx: Context, attrs: dict[str, ast.Attr],
     value = setting.evaluate(setting.node)
     if not expect_kind(value, ("count",), "`friction`", el.diagnostics, "friction 0.05"):
         return None, None
-    if value.expr.is_number and value.expr < 0:
+    if value.scalar.is_number and value.scalar < 0:
         el.diagnostics.add(error(
-            "negative-friction", f"a friction coefficient cannot be negative: {float(value.expr):g}",
+            "negative-friction", f"a friction coefficient cannot be negative: {float(value.scalar):g}",
             value.span, help="write the mean coefficient mu, e.g. `friction 0.05`"))
         return None, None
-    return None, value.expr
+    return None, value.scalar
 
 
 def _transmission(el: Reporting, ctx: Context, t: ast.TransmissionDecl) -> m.Transmission | None:
@@ -214,7 +215,7 @@ def _transmission(el: Reporting, ctx: Context, t: ast.TransmissionDecl) -> m.Tra
     if value.kind not in ("count", "angle"):
         expect_kind(value, ("count",), "a transmission function", el.diagnostics, "g(v) = 1 + 0.3*cos(v)")
         return None
-    return m.Transmission(forms[t.func.text], variable, value.expr, t.span)  # type: ignore[arg-type]
+    return m.Transmission(forms[t.func.text], variable, value.scalar, t.span)
 
 
 def build_analysis(el: Reporting, ctx: Context, s: ast.AnalyzeBlock,
@@ -280,11 +281,11 @@ def _drive(el: Reporting, ctx: Context, item: ast.AnalyzeDrive, evaluate: Evalua
         if not value.ok:
             return None
         if value.kind == speed_kind and speed is None:
-            speed = value.expr
+            speed = value.scalar
         elif value.kind == torque_kind and torque is None:
-            torque = value.expr
+            torque = value.scalar
         elif value.kind == "power" and power is None:
-            power = value.expr
+            power = value.scalar
         elif value.kind in (speed_kind, torque_kind, "power"):   # a second one: which would it be?
             el.diagnostics.add(error(
                 "drive-value-twice", f"this drive gives a {value.kind.replace('_', ' ')} twice", value.span,

@@ -98,16 +98,16 @@ def _diameter_factor(diagnostics: Diagnostics, evaluate: Evaluator, own: dict[st
                        "diameter_factor = 10" if key == "diameter_factor" else "lead_angle = 11deg"):
         return None
     if key == "diameter_factor":
-        if value.expr.is_number and value.expr <= 0:
+        if value.scalar.is_number and value.scalar <= 0:
             diagnostics.add(error("value-out-of-range", "`diameter_factor` must be positive", value.span,
                                   help="write e.g. `diameter_factor = 10`"))
             return None
-        return value.expr
-    if value.expr.is_number and not (0 < value.expr < sympy.pi / 2):
+        return value.scalar
+    if value.scalar.is_number and not (0 < value.scalar < sympy.pi / 2):
         diagnostics.add(error("value-out-of-range", "`lead_angle` needs an angle between 0 and 90 degrees",
                               value.span, help="write e.g. `lead_angle = 11deg`"))
         return None
-    return None if starts is None else starts / sympy.tan(value.expr)
+    return None if starts is None else starts / sympy.tan(value.scalar)
 
 
 def worm_mesh_kind(el_diagnostics: Diagnostics, s: ast.MeshStmt, kinds: tuple[m.GearKind, m.GearKind],
