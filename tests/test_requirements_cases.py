@@ -297,6 +297,19 @@ def test_a_tolerance_of_another_kind_is_a_unit_mismatch() -> None:
     assert r.satisfied is True
 
 
+@pytest.mark.parametrize("series, tolerance", [("", "[0.1mm, 0.2mm]"),
+                                               ("series slack = [0.1mm, 0.2mm]\n", "slack")])
+def test_a_list_as_a_tolerance_is_a_unit_mismatch(series: str, tolerance: str) -> None:
+    # a tolerance is one number; a list there (written, or a series' name) was an internal
+    # error, AttributeError: 'tuple' object has no attribute 'is_number' (found by mypy)
+    req = f"require center_distance(a -- b) == 60mm +- {tolerance}"
+    compilation = compile_text(series + PAIR.format(module="module 2mm", drive="", req=req, za=20))
+    (d,) = [d for d in compilation.diagnostics if d.code == "unit-mismatch"]
+    assert d.message == "a tolerance is a single value, not a list"
+    assert (d.span.line, d.span.text) == (REQUIRE_LINE + series.count("\n"), tolerance)
+    assert [x.code for x in compilation.diagnostics] == ["unit-mismatch"]
+
+
 @pytest.mark.parametrize("measure, message, fix", [
     ("ratio(a -> b, sate = 1)", "`ratio` has no option `sate`", "did you mean `state`?"),
     ("ratio(a -> b, block = 7)", "`ratio` has no option `block`", "its options: `held`, `hold`, `state`"),

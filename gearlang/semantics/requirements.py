@@ -50,11 +50,15 @@ class RequirementBuilder:
             value = self.evaluate(s.tolerance)
             if not value.ok:
                 return None
-            if value.expr.is_number and value.expr < 0:
+            if value.kind == "list":   # a series: `+- [0.1mm, 0.2mm]` or a series' name
+                self.diagnostics.add(error("unit-mismatch", "a tolerance is a single value, not a list",
+                                           value.span, help="write one value, e.g. `+- 0.01`"))
+                return None
+            if value.scalar.is_number and value.scalar < 0:
                 self.diagnostics.add(error("value-out-of-range", "a tolerance must not be negative",
                                            value.span, help="write `+- 0.01`"))
                 return None
-            tolerance = value.expr
+            tolerance = value.scalar
             if s.relative:  # `+- 0.5%`: a fraction of the required value
                 if value.kind != "count":
                     self.diagnostics.add(error(
