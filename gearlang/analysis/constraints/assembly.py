@@ -226,7 +226,7 @@ def center(ctx: Context, mesh: Mesh, generic: bool, per: str | None = None) -> E
     `per` (a gear), 2 a / m_t(per), each pitch radius in per's transverse module first: a
     helix common to the set then cancels exactly (`transverse_ratio`)."""
     if mesh.center_distance is not None:
-        distance = ctx.bound.bind(mesh.center_distance)
+        distance: Expr = ctx.bound.bind(mesh.center_distance)   # given, so not None
         return distance if per is None else 2 * distance / ctx.transverse(per)
     ga, gb = ctx.gear(mesh.a), ctx.gear(mesh.b)
     na = ctx.symbol(mesh.a) if generic else ctx.teeth(mesh.a)
@@ -309,7 +309,7 @@ def _equal_centres(ctx: Context, cluster: Cluster, first: CentralMesh, cm: Centr
         unit = (lambda v: f"{float(v) * 1000:.6g} mm") if sized else (lambda v: f"{float(v):.6g} m")
         if aw0 is not None and awj is not None:
             exact = sympy.Eq(sympy.N(awj, 12), sympy.N(aw0, 12), evaluate=False)
-            module = next((ctx.gear(g).module for g in gears if ctx.gear(g).module is not None), 1) if sized else 1
+            module = next((mod for g in gears if (mod := ctx.gear(g).module) is not None), 1) if sized else 1
             satisfied = bool(abs(float(awj) - float(aw0)) <= COAXIAL_TOLERANCE * float(module))
             detail = (f"profile shifted: `{cm.mesh.name}` runs at {unit(awj)} and "
                       f"`{first.mesh.name}` at {unit(aw0)} without backlash")

@@ -18,7 +18,7 @@ A violated condition is also a `Diagnostic` with the same code.
 from __future__ import annotations
 
 import dataclasses
-from typing import Iterable
+from typing import Iterable, Sequence
 
 import sympy
 
@@ -152,6 +152,7 @@ def _coaxial_diagnostic(ctx: Context, result: ConstraintResult) -> Diagnostic:
 def _spacing_diagnostic(ctx: Context, cluster: Cluster, result: ConstraintResult,
                         meshes: list[str]) -> Diagnostic:
     n = planet_count(cluster, ctx)
+    assert n is not None   # spacing() gave a result: the counts agree
     good = [k for k in range(2, 13) if spacing_ok(ctx, cluster, meshes, k)
             and all(r.satisfied is not False for r in clearance(ctx, cluster, sympy.Integer(k)))]
     if good:   # the counts nearest the one asked for (7: 6, 8 or 5 before 2, 3 or 4)
@@ -168,7 +169,7 @@ def _spacing_diagnostic(ctx: Context, cluster: Cluster, result: ConstraintResult
 
 
 def _fergusson_diagnostic(ctx: Context, cluster: Cluster, result: ConstraintResult,
-                          meshes: list[str] = ()) -> Diagnostic:
+                          meshes: Sequence[str] = ()) -> Diagnostic:
     n = planet_count(cluster, ctx)
     rings = [g for g in result.gears if g in ctx.train.gears and ctx.gear(g).kind is GearKind.INTERNAL]
     first = rings[0] if rings else result.gears[0]
@@ -218,6 +219,7 @@ def _clearance_diagnostic(ctx: Context, cluster: Cluster, result: ConstraintResu
                      labels=(Label(ctx.tooth_span(central), f"`{central}`"),), notes=(result.detail,),
                      help=result.hint)
     n = planet_count(cluster, ctx)
+    assert n is not None   # clearance() ran: the counts agree
     fits = most_planets(ctx, cluster, int(n)) if n.is_Integer else None
     help_line = (f"use at most {fits} planets, or a larger sun / smaller planets"
                  if fits else "use a larger sun or smaller planets")

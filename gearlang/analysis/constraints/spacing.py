@@ -165,6 +165,7 @@ def _placed_hint(ctx: Context, group: Sequence[Cluster], angles: list[float], ba
         turn = ((angle - angles[0]) * 360) % 360
         below = math.floor(turn / step) * step
         joint = next(j for j in ctx.bound.joints if j.body == body)
+        assert joint.position is not None   # placed_spacing had every planet's position
         radius = math.hypot(*(float(v) for v in joint.position)) * 1000
         places = []
         for a in (below, below + step):

@@ -141,7 +141,7 @@ def mesh_efficiencies(train: Train, pairs: Iterable[PairGeometry]
     return out, diagnostics
 
 
-def _not_a_number(mesh: str, key: str, span) -> Diagnostic:  # type: ignore[no-untyped-def]
+def _not_a_number(mesh: str, key: str, span) -> Diagnostic:
     return warning("loss-needs-value", f"the {key} of `{mesh}` is a free param: the efficiency needs its value",
                  span, help=f"give the param a value, e.g. `param mu = 0.05` with `{key} = mu`"
                  if key == "friction" else "give the param a value, e.g. `param eta = 0.98`")

@@ -79,6 +79,7 @@ class Network:
                     self.skipped.append(mesh.name)
                     continue
                 wheel = gb if worm is ga else ga
+                assert worm.teeth is not None and wheel.teeth is not None   # ga's and gb's, above
                 # z1 w_worm + s z2 w_wheel = 0 with w_wheel / w_worm = +-z1/z2 (the hand's sign)
                 sign = sympy.cancel(-(worm.teeth / wheel.teeth) / worm_ratio(worm.hand, worm.teeth, wheel.teeth))
             a, b = groups.find(ga.body), groups.find(gb.body)

@@ -95,8 +95,8 @@ def efficiency(train: Train, block: Analysis, index: int, etas: dict[str, MeshEf
                 "whose kind is not in the power flow yet")
     drive = next((d for d in block.drives if d.body == source_name), None)
     per_unit = drive is None or drive.speed is None or drive.torque is None
-    speed = ONE if per_unit else train.bind(drive.speed)   # type: ignore[union-attr]
-    torque = ONE if per_unit else train.bind(drive.torque)  # type: ignore[union-attr]
+    speed: Expr = ONE if per_unit else train.bind(drive.speed)   # type: ignore[union-attr]
+    torque: Expr = ONE if per_unit else train.bind(drive.torque)  # type: ignore[union-attr]
     if not as_expr(speed * torque).is_number:
         return "the drive's speed and torque need values"
     source, sink = network.find(source_name, train), network.find(sink_name, train)
@@ -182,7 +182,7 @@ def _unasked(train: Train, block: Analysis, index: int) -> Diagnostic:
                 help=f"name them, e.g. `analyze {{ input {a}  output {b}  tables efficiency }}`")
 
 
-def _skipped(setting: tuple, why: str, block: Analysis) -> Diagnostic:  # type: ignore[type-arg]
+def _skipped(setting: tuple, why: str, block: Analysis) -> Diagnostic:
     source, sink, held, state = setting[0], setting[1], setting[2], setting[3]
     held_text = f" with {', '.join(f'`{h}`' for h in held)} held" if held else ""
     held_text += f" in state `{state}`" if state is not None else ""
