@@ -197,12 +197,15 @@ def _backlash(pair: PairGeometry) -> Iterable[Diagnostic]:
     module = pair.value("module_normal") or 0.0
     if j_t is None or j_t >= -JAM_TOLERANCE * module:
         return
-    zero = (f"zero-backlash centre distance a_w = {pair.value('zero_backlash_center_distance') * 1000:.6g} mm; "
-            f"at {pair.value('center_distance') * 1000:.6g} mm the backlash would be j_t = {j_t * 1000:.4g} mm")
+    a_w, center = pair.value("zero_backlash_center_distance"), pair.value("center_distance")
+    assert a_w is not None and center is not None   # j_t is figured only from both, as numbers
+    apart = f"{abs(center - a_w) * 1000:.4g}"   # |E - a_w| in mm, from zero backlash
+    zero = (f"zero-backlash centre distance a_w = {a_w * 1000:.6g} mm; "
+            f"at {center * 1000:.6g} mm the backlash would be j_t = {j_t * 1000:.4g} mm")
     if pair.kind is MeshKind.INTERNAL:
         yield error(
             "center-distance-too-large",
-            f"`{pair.name}` is set {_apart(pair)} mm farther apart than zero backlash allows: the teeth jam",
+            f"`{pair.name}` is set {apart} mm farther apart than zero backlash allows: the teeth jam",
             pair.mesh.span, label="centre distance above the zero-backlash distance of an internal pair",
             notes=(zero, "an internal pair loses backlash as its axes move apart: the pinion's "
                          "teeth go deeper into the ring's spaces, which narrow outward"),
@@ -211,7 +214,7 @@ def _backlash(pair: PairGeometry) -> Iterable[Diagnostic]:
         return
     yield error(
         "center-distance-too-small",
-        f"`{pair.name}` is set {_apart(pair)} mm closer than zero backlash allows: the teeth jam",
+        f"`{pair.name}` is set {apart} mm closer than zero backlash allows: the teeth jam",
         pair.mesh.span, label="centre distance below the zero-backlash distance",
         notes=(zero,),
         help=shift_help(pair, f"{_distance(pair, 'increase')} to at least a_w, or reduce the profile shifts"))
@@ -221,11 +224,6 @@ def _distance(pair: PairGeometry, verb: str) -> str:
     """What sets the distance: the mesh's `center_distance`, or its axes' positions."""
     return f"{verb} `center_distance`" if pair.mesh.center_distance is not None else \
         f"{verb} the distance between the axes' `at` positions"
-
-
-def _apart(pair: PairGeometry) -> str:
-    """|E - a_w| in mm: how far the stated centre distance is from zero backlash."""
-    return f"{abs(pair.value('center_distance') - pair.value('zero_backlash_center_distance')) * 1000:.4g}"
 
 
 def _interference(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:

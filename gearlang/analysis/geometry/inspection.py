@@ -215,9 +215,10 @@ def _balls_mp(t: ToothGeometry) -> tuple[Expr | None, Expr | None] | None:
     None where an input needs sympy to evaluate it (exact.walked)."""
     inputs = [walked(v) for v in (t.pitch_radius, t.base_radius, t.module_n, t.x, t.alpha_n,
                                   t.alpha_t, t.beta, t.teeth)]
-    if any(v is None for v in inputs):
+    values = [v for v in inputs if v is not None]
+    if len(values) < len(inputs):
         return None
-    r, r_b, m, x, a_n, a_t, beta, z = inputs
+    r, r_b, m, x, a_n, a_t, beta, z = values
     with mpmath.workprec(WORKING_BITS):
         d_y, d_b = 2 * r + 2 * x * m, 2 * r_b
         if float(d_y / d_b) <= 1:

@@ -406,6 +406,7 @@ def path_of_contact(kind: str, tip1: Expr, base1: Expr, tip2: Expr | None, base2
     if kind == "rack":
         part1 = sympy.sqrt(tip1 ** 2 - base1 ** 2) - pitch1 * sin_w
         return part1, rack_addendum / sin_w
+    assert tip2 is not None and base2 is not None   # a second gear's circles: not a rack
     r_w1 = base1 / sympy.cos(alpha_w)
     part1 = sympy.sqrt(tip1 ** 2 - base1 ** 2) - r_w1 * sin_w
     if kind == "internal":

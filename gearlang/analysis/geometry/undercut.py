@@ -34,9 +34,14 @@ at E). rho_fP = 0 is the same formula: the point trochoid of the sharp tip corne
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import mpmath
 
-Mpf = mpmath.mpf
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy though mpmath is untyped
+    from mpmath import mpf as Mpf
+else:
+    Mpf = mpmath.mpf
 
 
 def fillet_crossing(r: Mpf, r_b: Mpf, alpha_n: Mpf, alpha_t: Mpf, beta: Mpf, eta_end: Mpf,

@@ -220,6 +220,7 @@ def check_worm(train: Train, pair: PairGeometry) -> list[Diagnostic]:
     given = pair.data.get("given_center_distance")
     if given is not None:
         a = pair.value("reference_center_distance")
+        assert a is not None   # given_center_distance is kept only where the reference is a number
         shift = num(wheel.profile_shift or 0) + (num(given) - a) / (pair.value("module_axial") or 1)
         out.append(error(
             "worm-center-distance-mismatch",
@@ -229,7 +230,9 @@ def check_worm(train: Train, pair: PairGeometry) -> list[Diagnostic]:
             help=f"write `center_distance = {a * 1000:.6g}mm`, or shift the wheel by (a' - a) / m_x "
                  f"to that distance: the wheel's attribute `profile_shift = {shift:.4g}`"))
     if pair.data.get("self_locking"):
-        gamma_deg, rho_deg = pair.value("lead_angle") * _DEG, pair.value("friction_angle") * _DEG
+        gamma, rho = pair.value("lead_angle"), pair.value("friction_angle")
+        assert gamma is not None and rho is not None   # self_locking is True only for numbers
+        gamma_deg, rho_deg = gamma * _DEG, rho * _DEG
         out.append(note(
             "worm-self-locking", f"`{pair.name}` is self-locking: the wheel cannot drive the worm",
             pair.mesh.span, label=f"lead angle {gamma_deg:.4g} deg <= friction angle {rho_deg:.4g} deg",
