@@ -58,8 +58,8 @@ def _path(train: Train, start: str, goal: str) -> list[tuple[Any, bool]] | None:
         return None
     path = []
     node = goal
-    while previous[node] is not None:
-        here, mesh, forward = previous[node]
+    while (step := previous[node]) is not None:
+        here, mesh, forward = step
         path.append((mesh, forward))
         node = here
     return list(reversed(path))

@@ -29,6 +29,8 @@ from gearlang.diagnostics import Diagnostic, warning
 from gearlang.model import MeshKind, Train
 
 if TYPE_CHECKING:
+    from sympy import Expr
+
     from gearlang.analysis.noncircular.transmission import NoncircularResult
 
 SAMPLES = 4096     # samples of one input turn for the arc length and the tilt
@@ -83,7 +85,7 @@ class PitchTeeth:
 def _number(train: Train, expr: Any) -> float | None:
     if expr is None:
         return None
-    bound = train.bind(expr)
+    bound: Expr = train.bind(expr)   # not None: expr is not
     return None if bound.free_symbols else float(bound)
 
 
@@ -93,7 +95,8 @@ def pitch_teeth(train: Train, result: NoncircularResult) -> tuple[PitchTeeth | N
     import numpy
     from gearlang.analysis.noncircular.centrodes import numpy_function
     c, integral = result.centrodes, result.integral
-    if c is None or integral is None or not integral.rational or not integral.ratio.is_Rational \
+    if c is None or integral is None or not integral.rational or integral.ratio is None \
+            or not integral.ratio.is_Rational \
             or not result.derivatives:
         return None, []
     p, q = int(abs(integral.ratio.p)), int(integral.ratio.q)
@@ -135,6 +138,7 @@ def _fit(train: Train, result: NoncircularResult, t: PitchTeeth, p: int, q: int)
     assert t.module is not None and t.teeth_in is not None and t.teeth_out is not None
     given_in, given_out = t.given
     given = f"module {t.module * 1000:.6g} mm"
+    counts: tuple[float, float]
     if given_in is not None:
         fits, length, z = t.teeth_in, t.length_in, given_in
         counts = (given_in, given_out if given_out is not None else given_in * q / p)

@@ -147,6 +147,7 @@ class NoncircularResult:
 def transmission_g(mesh: Mesh) -> Expr:
     """g(v) in the module's V symbol: form "g" as given, form "f" differentiated (g = f')."""
     t = mesh.transmission
+    assert t is not None, mesh.name   # asked only of a mesh with a transmission function
     expr = t.expr.subs(t.variable, V)
     return sympy.diff(expr, V) if t.form == "f" else expr
 
@@ -440,6 +441,7 @@ def _periodic(g: Expr) -> bool:
 
 def _integral_diagnostics(result: NoncircularResult) -> list[Diagnostic]:
     check = result.integral
+    assert check is not None and result.mesh.transmission is not None   # both set by the caller
     span = result.mesh.transmission.span
     if check.rational is False:
         return [error("transmission-integral-irrational",
@@ -463,8 +465,10 @@ def _teeth_agree(train: Train, result: NoncircularResult) -> list[Diagnostic]:
     pitch curves' lengths, one circular pitch a tooth); g's mean over a turn must be that."""
     za, zb = (train.gears[n].teeth for n in (result.a, result.b))
     check = result.integral
+    assert check is not None and result.mesh.transmission is not None   # both set by the caller
     if za is None or zb is None or not (za.is_Integer and zb.is_Integer) or not check.rational:
         return []
+    assert check.ratio is not None   # a rational integral has its p/q
     want = sympy.Rational(za, zb)
     if abs(check.ratio) == want:
         return []
