@@ -16,12 +16,14 @@ ROOT = Path(__file__).resolve().parents[1]
 CLEAN = (
     "gearlang/exact.py", "gearlang/units.py",
     "gearlang/syntax", "gearlang/model", "gearlang/semantics",
+    "gearlang/analysis/constraints", "gearlang/analysis/losses", "gearlang/analysis/geometry",
+    "gearlang/analysis/noncircular",
 )
 """The rooms mypy passes; add one here when it is made clean."""
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("test_types")   # one mypy run, about 30 s of one core
+@pytest.mark.xdist_group("test_types")   # one mypy run, 15-35 s of one core
 def test_the_clean_rooms_have_no_type_errors(tmp_path: Path) -> None:
     pytest.importorskip("mypy")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
