@@ -253,6 +253,13 @@ def _rack(pair: PairGeometry, g1: Gear, g2: Gear, t1: ToothGeometry, given_e: Ex
         pair.add("zero_backlash_center_distance", "H_0", "for zero backlash r + x m_n", height, "mm")
     pair.add("operating_pressure_angle", "alpha_wt", "operating pressure angle (= a_t for a rack)",
              t1.alpha_t, "deg")
+    fault = inv_.tip_fault(t1)
+    if fault is not None:   # the pinion's teeth cannot be drawn: the checks say why (tooth-tip-fault)
+        pair.data["tip_faults"] = {g1.name: fault}
+        return
+    if is_num(t1.tip_radius, t1.x, t1.alpha_t, t1.module_n) and (
+            land := inv_.tip_land_normal(t1)) < inv_.THIN_TIPS * num(t1.module_n):
+        pair.data["thin_tips"] = {g1.name: land}
     if not is_num(height, t1.alpha_t, lift):
         return
     if given_e is not None:   # the pitch point stays on the pinion's reference circle (Eq. 1.5)
