@@ -287,3 +287,16 @@ def test_a_byte_order_mark_is_not_text(tmp_path: Path) -> None:
 def test_an_invisible_character_is_named() -> None:
     (found,) = compile_text("\u00a0train t { ground f }\n", "n.gear").diagnostics
     assert found.code == "unexpected-character" and "U+00A0 (no-break space)" in found.message
+
+
+@pytest.mark.parametrize("where", ["top", "train"])
+def test_a_list_param_is_a_series_at_the_top_and_inside_a_train(where: str) -> None:
+    """`param S = [0.1mm, 0.2mm]` is a named list wherever it is declared: used as a length it
+    is the same unit-mismatch at 4:12 both ways (inside a train it was an internal error)."""
+    top = "param S = [0.1mm, 0.2mm]\n" if where == "top" else "\n"
+    local = "    param S = [0.1mm, 0.2mm]\n" if where == "train" else "\n"
+    text = (top + "train t {\n" + local + "    module S\n    ground frame\n    gear a (teeth = 20)\n"
+            "    gear b (teeth = 40)\n    revolute a, b -> frame\n    mesh a -- b\n}\n")
+    result = compile_text(text, "series.gear")
+    found = [(d.code, d.span.line, d.span.column) for d in result.diagnostics]
+    assert found == [("unit-mismatch", 4, 12)]

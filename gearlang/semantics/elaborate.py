@@ -179,6 +179,9 @@ class TrainElaborator:
             ctx.locals[s.name.text] = Value(symbol, domain.unit, s.name.span) if domain else poison(s.name.span)
             return
         value = evaluate(s.value) if s.value is not None else None
+        if value is not None and value.kind == "list":   # a local series, as at the top level
+            ctx.locals[s.name.text] = value
+            return
         acc.params[s.name.text] = m.Param(s.name.text, symbol, value.expr if value and value.ok else None,
                                           s.description or "", s.span)
         ctx.locals[s.name.text] = Value(symbol, value.kind if value and value.ok else "count", s.name.span)
