@@ -69,3 +69,37 @@ def test_a_sound_pinion_on_a_rack_has_neither(tmp_path) -> None:
     assert tip_land_mm(0.3) > 0.2 * 2.0
     codes = {d.code for d in _diagnostics(tmp_path, 0.3)}
     assert not {"tooth-tip-fault", "thin-tips"} & codes
+
+
+HELICAL = """train t {
+    module 2mm
+    face_width 20mm
+    ground frame
+    gear a (teeth = 20, helix = 20deg, hand = right)
+    rack b (teeth = 40RACK)
+    revolute a -> frame
+    prismatic b -> frame
+    mesh a -- b
+}
+"""
+
+
+@pytest.mark.parametrize("rack, refused", [
+    ("", "helix-angle-mismatch"),                       # a spur rack under a helical pinion
+    (", helix = 15deg, hand = left", "helix-angle-mismatch"),
+    (", helix = 20deg, hand = right", "helix-hand"),    # both right-handed
+    (", helix = 20deg, hand = left", None),
+    (", helix = 20deg", None),                          # no hand written: built to match
+])
+def test_a_helical_rack_takes_its_pinions_helix_and_the_other_hand(tmp_path, rack: str, refused) -> None:
+    """The rack's pitch along its length is pi m_n / cos(beta_rack); the pinion's transverse
+    pitch pi m_n / cos(20 deg): at 0 and 15 deg they differ by 6.4 % and 2.7 %, and the teeth
+    cannot stay in mesh (gearlang cad --check saw the overlap). Hands pair as gear makers'
+    catalogues pair them: a right-hand pinion on a left-hand rack."""
+    pinion_pitch = math.pi * 2 / math.cos(math.radians(20))
+    for beta in (0, 15):
+        assert abs(math.pi * 2 / math.cos(math.radians(beta)) / pinion_pitch - 1) > 0.02
+    spec = tmp_path / "helical.gear"
+    spec.write_text(HELICAL.replace("RACK", rack), encoding="utf-8")
+    codes = [d.code for d in analyze(spec).diagnostics if d.severity.value == "error"]
+    assert codes == ([] if refused is None else [refused])

@@ -373,9 +373,11 @@ def _face_width(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
 
 
 def _hands(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
-    """Parallel axes need psi_o = -psi_i (§1.10.2): opposite hands outside, same inside."""
-    if pair.kind in (MeshKind.BEVEL, MeshKind.RACK):
+    """Parallel axes need psi_o = -psi_i (§1.10.2): opposite hands outside, same inside; a
+    rack takes its pinion's helix (its transverse pitch is the pinion's) and the other hand."""
+    if pair.kind is MeshKind.BEVEL:
         return
+    rack = pair.kind is MeshKind.RACK
     b1, b2 = g1.helix_angle or 0, g2.helix_angle or 0
     if pair.kind is MeshKind.CROSSED:
         given = pair.mesh.shaft_angle
@@ -394,10 +396,10 @@ def _hands(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
         return
     if abs(num(b1) - num(b2)) > 1e-12:
         yield error("helix-angle-mismatch",
-                    f"`{g1.name}` and `{g2.name}` mesh on parallel axes with different helix angles",
+                    f"`{g1.name}` and `{g2.name}` mesh {'as pinion and rack' if rack else 'on parallel axes'} with different helix angles",
                     pair.mesh.span, labels=_labels((_span(g1, "helix"), f"`{g1.name}`"),
                                                    (_span(g2, "helix"), f"`{g2.name}`")),
-                    help="give both gears the same helix angle, or make the mesh `kind = crossed`")
+                    help="give both gears the same helix angle" + ("" if rack else ", or make the mesh `kind = crossed`"))
         return
     if g1.hand is None or g2.hand is None:
         return
@@ -425,7 +427,7 @@ def _hands(pair: PairGeometry, g1: Gear, g2: Gear) -> Iterable[Diagnostic]:
                     pair.mesh.span, labels=_labels((_span(g1, "hand"), f"{g1.hand.value} hand"),
                                                    (_span(g2, "hand"), f"{g2.hand.value} hand")),
                     notes=tuple(notes),
-                    help=f"a {'internal' if internal else 'parallel external'} {what} pair needs "
+                    help=f"a {'internal' if internal else 'rack' if rack else 'parallel external'} {what} pair needs "
                          f"{need}: give `{fix.name}` the attribute `hand = {right}`")
 
 
