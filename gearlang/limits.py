@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
 from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Iterator
@@ -34,6 +35,11 @@ class Limits:
     cad_faces: int = 200_000          # B-rep faces one CAD build may make (cad-too-large)
     cad_seconds: float = 600.0        # wall time of one CAD build and check (cad-too-slow)
     search_candidates: int = 100_000_000  # candidates of one `gearlang search` (search-too-large)
+
+
+MAX_SECONDS = 1e9
+"""The largest time limit `--limit NAME_seconds=` takes (31 years): a deadline past it
+overflows the clock (inf, nan and 1e400 are refused too)."""
 
 
 _current: ContextVar[Limits] = ContextVar("gearlang_limits", default=Limits())
@@ -71,6 +77,10 @@ def with_overrides(overrides: list[str], base: Limits | None = None) -> Limits:
             value: int | float = float(raw) if fields[name] == "float" else int(raw)
         except ValueError:
             raise ValueError(f"--limit {name} needs a number, not {raw!r}") from None
+        if fields[name] == "float" and not (math.isfinite(value) and 0 < value <= MAX_SECONDS):
+            raise ValueError(f"--limit {name} needs a finite number of seconds, 0 < {name} <= "
+                             f"{MAX_SECONDS:g} (a year is 3.2e+07), not {raw!r}; e.g. "
+                             f"--limit {name}={getattr(limits, name) * 2:g}")
         if value <= 0:
             raise ValueError(f"--limit {name} must be positive")
         changes[name] = value
