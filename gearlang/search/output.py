@@ -125,7 +125,8 @@ def text_table(result: SearchResult, problem: Problem) -> str:
                      f"{'was' if one else 'were'} refused by the full analysis (pair geometry, a check "
                      "with no closed form)")
     if not result.designs:
-        lines.append("no design meets every requirement")
+        lines.append("no design verified before the interrupt" if result.stopped_verifying else
+                     "no design meets every requirement")
         return "\n".join(lines + [f"note: {n}" for n in result.notes]) + "\n"
     names = [a.name for a in problem.space.axes]
     units = {a.name: a.domain.unit for a in problem.space.axes}

@@ -53,6 +53,7 @@ class SearchResult:
     designs: list[Design] = field(default_factory=list)
     solutions: list[Candidate] | None = None   # every exact solution, when asked for
     interrupted: bool = False
+    stopped_verifying: bool = False   # Ctrl-C during the full analysis of the kept designs
     seconds: float = 0.0
     workers: int = 1
     notes: list[str] = field(default_factory=list)
@@ -304,8 +305,10 @@ def _verify_best(train: Train, problem: Problem, kept: list[Candidate], result: 
                 result.designs.append(dataclasses.replace(design, front=front))
             if len(result.designs) >= problem.keep:
                 break
-    except KeyboardInterrupt:
-        result.interrupted = True
+    except KeyboardInterrupt:   # the designs so far are verified; the rest are not known
+        result.interrupted = result.stopped_verifying = True
+        result.notes.append(f"interrupted while re-verifying the designs: {len(result.designs)} "
+                            f"verified before Ctrl-C, the other solutions not analysed")
     result.failed_analysis = failed
     return failed, place
 
