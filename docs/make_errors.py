@@ -20,8 +20,10 @@ Every error, warning and note gearlang prints has a stable kebab-case code, the 
 read the same fields from `--format json` (`docs/json.md`). Codes never change meaning;
 new ones are added.
 
-Exit status: 0 when a file compiled (warnings allowed), 1 when it has errors, 2 for a usage
-error of the command itself, 3 for a bug in gearlang (`internal-error`). `gearlang check` reports every diagnostic `gearlang analyze`
+Exit status: 0 when a file compiled (warnings allowed), 1 when it has errors (a spec named
+that is missing or unreadable too), 2 for a misuse of the command itself (bad options or
+option values, an output path that cannot be written, a closed standard input), 3 for a
+bug in gearlang (`internal-error`). `gearlang check` reports every diagnostic `gearlang analyze`
 would; `gearlang check --deny warnings` exits 1 on warnings too (for CI).
 
 - [Front end](#front-end): syntax, names, units, imports, components, tooth data

@@ -195,8 +195,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return EXIT_USAGE
+    from gearlang.commands import common
     from gearlang.limits import using, with_overrides
 
+    common.LOADED.clear()
+    _tolerant_output()
     try:
         limits = with_overrides(getattr(args, "limit", []))
     except ValueError as exc:
@@ -205,7 +208,40 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _dispatch(parser, args)
 
 
+def _tolerant_output() -> None:
+    """A character that standard output's or error's encoding cannot show (an ASCII locale,
+    PYTHONIOENCODING=ascii) is written as a backslash escape (`Gr\\xfcbler`), never a crash;
+    files written with -o are UTF-8 whatever the locale."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.reconfigure(errors="backslashreplace")   # type: ignore[union-attr]
+        except (AttributeError, ValueError, OSError):   # None (closed), or not a text wrapper
+            pass
+
+
+def _stdin_problem(args: argparse.Namespace) -> int | None:
+    """`-` when standard input is closed: exit 2 with `stdin-closed` (the language server,
+    whose client is then gone, exits at once); None when there is no such problem."""
+    from gearlang.commands.common import STDIN, stdin_closed, stdin_closed_error
+
+    if not stdin_closed():
+        return None
+    if args.command == "lsp":
+        sys.stderr.write("gearlang lsp: standard input is closed: no client to serve\n")
+        return EXIT_OK
+    named = [getattr(args, "file", None)] + list(getattr(args, "files", None) or [])
+    if STDIN not in named:
+        return None
+    from gearlang.diagnostics.render import render_all
+
+    sys.stderr.write(render_all([stdin_closed_error(args.command)], use_colour(getattr(args, "color", "auto"))))
+    return EXIT_USAGE
+
+
 def _dispatch(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    closed = _stdin_problem(args)
+    if closed is not None:
+        return closed
     one = getattr(args, "file", None)
     if isinstance(one, str) and one != "-" and Path(one).is_dir():   # a command of one file
         from gearlang.commands.common import usage

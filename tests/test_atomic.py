@@ -105,7 +105,7 @@ def test_search_results_and_designs_are_written_whole(tmp_path: Path, monkeypatc
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(Path, "write_bytes", full_disk)
-    assert main(["search", str(spec), "--keep", "1", "-o", str(out)]) == 1     # cannot-write-report
+    assert main(["search", str(spec), "--keep", "1", "-o", str(out)]) == 2     # cannot-write-report
     assert out.read_text(encoding="utf-8") == "previous results"
     assert _left_over(tmp_path, {"results.json"}) == []
     monkeypatch.setattr(Path, "write_bytes", real)

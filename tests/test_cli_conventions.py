@@ -295,7 +295,7 @@ def test_codegen_into_a_folder_and_to_stdout(tmp_path: Path, capsys: pytest.Capt
     capsys.readouterr()
     assert _run(["codegen", str(spec), "-o", "-"]) == 0
     assert capsys.readouterr().out == script
-    assert _run(["codegen", str(spec), "-o", str(tmp_path / "missing" / "x.py")]) == 1
+    assert _run(["codegen", str(spec), "-o", str(tmp_path / "missing" / "x.py")]) == 2   # an unusable -o: a misuse
     assert "error[cannot-write-file]" in capsys.readouterr().err
 
 

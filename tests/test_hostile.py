@@ -251,8 +251,8 @@ def _refused(c: Compilation, code: str, *, root_file: bool = False) -> None:
 
 
 @pytest.mark.parametrize("line, code", [
-    ("import /etc/passwd", "unexpected-character"),
-    ("import ../outside/secret", "unexpected-character"),
+    ("import /etc/passwd", "syntax-error"),          # "unexpected `/`" (docs/errors/hardening.md)
+    ("import ../outside/secret", "syntax-error"),    # "unexpected `..`"
     ("import ..outside.secret", "syntax-error"),
     ("import .secret", "syntax-error"),
     ("import ~.secret", "unexpected-character"),
@@ -265,7 +265,7 @@ def test_import_paths_cannot_name_files_outside(roots: tuple[Path, Path], line: 
     root, _ = roots
     c = _compile_root(root, line + "\n" + CLEAN)
     codes = _errors(c)
-    assert codes and codes[0] in (code, "syntax-error", "unexpected-character", "import-not-found"), codes
+    assert codes and codes[0] == code, codes   # the code docs/errors/hardening.md's table gives
     _refused(c, codes[0])
 
 

@@ -49,7 +49,7 @@ def test_output_file(capsys, spec, fixture_analysis, tmp_path):
 
 def test_unwritable_output_is_a_diagnostic(capsys, spec, fixture_analysis, tmp_path):
     status, _, err = run(capsys, str(spec), "-o", str(tmp_path / "no" / "such" / "dir.txt"))
-    assert status == 1 and "error[cannot-write-report]" in err
+    assert status == 2 and "error[cannot-write-report]" in err   # an unusable -o: a misuse
 
 
 def test_missing_file(capsys, tmp_path):

@@ -143,7 +143,7 @@ def test_dump_shows_domains_relative_tolerances_and_the_search(capsys) -> None:
 def test_an_unreachable_scheduler_is_a_diagnostic(tmp_path: Path, capsys) -> None:
     spec = tmp_path / "spec.gear"
     spec.write_text(PLANETARY.format(domain="in 12..14", extra=""))
-    assert main(["search", str(spec), "--scheduler", "tcp://127.0.0.1:1", "--color", "never"]) == 1
+    assert main(["search", str(spec), "--scheduler", "tcp://127.0.0.1:1", "--color", "never"]) == 2   # where to run: a misuse
     err = capsys.readouterr().err
     assert "error[scheduler-unreachable]" in err and "--workers N" in err
 

@@ -23,9 +23,10 @@ import sys
 from pathlib import Path
 
 from gearlang.atomic import write_text
-from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, STDIN, compile_input,
+from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, LOADED, STDIN, compile_input,
                                       display_name, format_for, include_paths, internal_error,
                                       spec_files, usage, use_colour)
+from gearlang.commands.outputs import clash, file_problem
 from gearlang.analysis.result import AnalysisResult
 from gearlang.diagnostics import Diagnostic, GearlangError, did_you_mean, error
 from gearlang.report.assemble import merge, merge_labelled, nothing, renderer
@@ -35,16 +36,15 @@ from gearlang.report.printing import report_path
 SUFFIXES = {".txt": "text", ".md": "md", ".tex": "latex", ".html": "html", ".htm": "html",
             ".json": "json"}
 """The -o suffixes that pick the report's format when --format is absent."""
+EXAMPLE_SUFFIX = {"text": ".txt", "md": ".md", "latex": ".tex", "html": ".html", "json": ".json"}
 
 
 def analyze_path(path: str, include_paths: list[Path], train: str | None = None) -> object:
     """The analysis of one file, or of its train `train` alone
     (`gearlang.analysis.api.analyze`); tests replace it."""
-    from gearlang.analysis.api import analyze, analyze_compilation
+    from gearlang.analysis.api import analyze_compilation
 
-    if path == STDIN:
-        return analyze_compilation(compile_input(path, include_paths), train)
-    return analyze(path, include_paths=include_paths, train=train)
+    return analyze_compilation(compile_input(path, include_paths), train)   # its files: LOADED
 
 
 def _analyze(args: argparse.Namespace, name: str) -> tuple[object | None, list[Diagnostic]]:
@@ -202,15 +202,27 @@ def run(args: argparse.Namespace) -> int:
     if fmt is None:
         return usage("analyze", str(problem))
     names = list(getattr(args, "files", None) or [args.file])
-    files, empty = spec_files(names)
+    files, empty, unread = spec_files(names)
     if empty:
         return usage("analyze", f"no .gear file in {', '.join(empty)}")
+    example = "report" + EXAMPLE_SUFFIX.get(fmt, ".txt")
+    if output not in (None, STDIN):   # before the analysis: a typo in -o costs a second
+        refused = file_problem(output, "cannot-write-report", "the report", example) or \
+            clash(output, files, example)
+        if refused is not None:
+            sys.stderr.write(render_all([refused], use_colour(colour)))
+            return EXIT_USAGE
     answers = [analyze_one(args, name, fmt) for name in files]
-    shown = [d for a in answers for d in a.diagnostics]
-    if fmt != "json" and shown:
-        sys.stderr.write(render_all(shown, use_colour(colour)))
+    if output not in (None, STDIN):   # an imported file is no place for the report either
+        refused = clash(output, LOADED, example)
+        if refused is not None:
+            sys.stderr.write(render_all([refused], use_colour(colour)))
+            return EXIT_USAGE
+    shown = [d for a in answers for d in a.diagnostics] if fmt != "json" else []
+    if shown or unread:   # a subfolder the scan could not see: an error, said even in JSON mode
+        sys.stderr.write(render_all(shown + [d for _, d in unread], use_colour(colour)))
     to_terminal = output in (None, STDIN) and use_colour(colour, sys.stdout)
-    status = max(a.status for a in answers)
+    status = max([a.status for a in answers] + [EXIT_ERRORS if unread else EXIT_OK])
     try:
         text = _render(answers, fmt, to_terminal)
     except Exception as exc:  # noqa: BLE001 - a bug of ours must not show a traceback
@@ -222,5 +234,5 @@ def run(args: argparse.Namespace) -> int:
         failed = _write(text, output)
         if failed is not None:
             sys.stderr.write(render_all([failed], use_colour(colour)))
-            return max(status, EXIT_ERRORS)
+            return max(status, EXIT_USAGE)
     return status

@@ -17,9 +17,14 @@ from typing import TYPE_CHECKING, Callable
 
 from gearlang.atomic import write_text
 from gearlang.cad.arguments import parse_angle
-from gearlang.commands.common import (EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN, compile_input,
+from gearlang.commands.common import (EXIT_ERRORS, EXIT_OK, EXIT_USAGE, LOADED, STDIN, compile_input,
                                       include_paths, missing_extra, unknown_train, usage, use_colour)
+from gearlang.commands.outputs import clash, file_problem
 from gearlang.diagnostics import Diagnostic
+
+CAD_SUFFIXES = (".step", ".stp", ".stl", ".gltf", ".glb", ".dxf", ".svg")
+"""The -o suffixes `cad` writes (gearlang.cad.export.formats.FORMATS, known here without
+build123d, so a wrong one is said at once)."""
 
 if TYPE_CHECKING:  # gearlang.model loads sympy: not before the progress display is up
     from gearlang.model import Model, Train
@@ -179,10 +184,21 @@ class _CountingCache:
 def run_cad(args: argparse.Namespace) -> int:
     angle = parse_angle(args.at)
     if angle is None:
-        return usage("cad", f"--at wants an angle like 15deg, not {args.at!r}")
+        return usage("cad", f"--at wants a finite angle like 15deg (within a million turns), "
+                                f"not {args.at!r}")
     if args.output == STDIN:
         return usage("cad", "-o - is refused: STEP, STL and glTF are written as files whose "
                             "suffix picks the format; name one, e.g. -o out.step")
+    if args.output:   # before the 10 s of build123d and the build: a typo costs a second
+        suffix = Path(args.output).suffix.lower()
+        if suffix not in CAD_SUFFIXES:
+            return usage("cad", f"-o {args.output}: its suffix picks the format; name a "
+                                f"{', '.join(CAD_SUFFIXES)} file, e.g. -o out.step")
+        refused = file_problem(args.output, "cannot-write-file", "the solids", f"out{suffix}") or \
+            clash(args.output, [args.file], f"out{suffix}")
+        if refused is not None:
+            _render([refused], args)
+            return _refusal(args, EXIT_USAGE)
     started = time.perf_counter()
     stages: dict[str, float] = {}
     with Progress(sys.stderr.isatty() and args.format == "text",
@@ -192,6 +208,10 @@ def run_cad(args: argparse.Namespace) -> int:
         model, train, status = _load(args, shown)
         if train is None:
             return _refusal(args, status)
+        refused = clash(args.output, LOADED, "out.step") if args.output else None
+        if refused is not None:   # a file the spec imports
+            _render([refused], args)
+            return _refusal(args, EXIT_USAGE)
         compiled = time.perf_counter()
         shown("loading build123d")
         missing = missing_extra("cad", "cad")
@@ -243,7 +263,7 @@ def run_cad(args: argparse.Namespace) -> int:
                 _render([error("cannot-write-file", f"cannot write `{args.output}`: "
                                f"{exc.strerror or exc}", None,
                                help="create the folder first, or choose a writable path for -o")], args)
-                return _refusal(args, EXIT_ERRORS)
+                return _refusal(args, EXIT_USAGE)
             summary["output"] = args.output
             stages["writing"] = time.perf_counter() - writing
             shown("written")
@@ -350,7 +370,17 @@ def run_codegen(args: argparse.Namespace) -> int:
     from gearlang.diagnostics import error
     angle = parse_angle(args.at)
     if angle is None:
-        return usage("codegen", f"--at wants an angle like 15deg, not {args.at!r}")
+        return usage("codegen", f"--at wants a finite angle like 15deg (within a million turns), "
+                                f"not {args.at!r}")
+    into_folder = args.output != STDIN and (Path(args.output).is_dir() or args.output.endswith(("/", "\\")))
+    if args.output != STDIN:   # before the build: a typo in -o costs a second
+        refused = (file_problem(str(Path(args.output) / "model.py"), "cannot-write-file", "the script",
+                                "model.py") if into_folder else   # the folder is not made
+                   file_problem(args.output, "cannot-write-file", "the script", "model.py")
+                   or clash(args.output, [args.file], "model.py"))
+        if refused is not None:
+            _render([refused], args)
+            return EXIT_USAGE
     missing = missing_extra("cad", "codegen")  # the script's solids are gearlang.cad's
     if missing is not None:
         _render([missing], args)
@@ -369,8 +399,12 @@ def run_codegen(args: argparse.Namespace) -> int:
         sys.stderr.write(f"a standalone build123d script of `{train.name}`{posed}\n")
         return EXIT_OK
     target = Path(args.output)
-    if target.is_dir() or args.output.endswith(("/", "\\")):
+    if into_folder:
         target = target / f"{train.name}.py"
+    refused = clash(target, LOADED, "model.py")
+    if refused is not None:   # the spec, or a file it imports
+        _render([refused], args)
+        return EXIT_USAGE
     try:
         write_text(target, text)
     except OSError as exc:
@@ -378,6 +412,6 @@ def run_codegen(args: argparse.Namespace) -> int:
                        f"{exc.strerror or exc}", None,
                        help="create the folder first or choose a writable path for -o "
                             "(`-o -` prints the script)")], args)
-        return EXIT_ERRORS
+        return EXIT_USAGE
     print(f"wrote {target}: a standalone build123d script of `{train.name}`{posed}")
     return EXIT_OK

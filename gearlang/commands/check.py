@@ -67,10 +67,12 @@ def run_check(args: argparse.Namespace) -> int:
     from gearlang.diagnostics.render import render_all
 
     deny = list(getattr(args, "deny", None) or [])
-    files, empty = spec_files(list(args.files))
+    files, empty, unread = spec_files(list(args.files))
     if empty:
         return usage("check", f"no .gear file in {', '.join(empty)}")
     results = [check_file(name, include_paths(args)) for name in files]
+    for problem in unread:   # a subfolder the scan could not see: an error, never a silent pass
+        results.append(Checked(problem[0], [problem[1]]))
     status = EXIT_OK
     if any(_fails(c, deny) for c in results):
         status = EXIT_ERRORS

@@ -47,38 +47,120 @@ def display_name(name: str) -> str:
 _stdin_text: str | None = None
 
 
-def stdin_text() -> str:
-    """Standard input, read once (a command may need the spec twice, e.g. `search --write`)."""
+def stdin_closed() -> bool:
+    """Standard input is closed (`<&-`: Python then has no sys.stdin) or was closed."""
+    return sys.stdin is None or bool(getattr(sys.stdin, "closed", False))
+
+
+def stdin_source() -> tuple[str | None, Diagnostic | None]:
+    """Standard input, read once (a command may need the spec twice, e.g. `search --write`)
+    as bytes and decoded as a file is (UTF-8, a byte-order mark dropped, NUL bytes refused):
+    (text, None), or (None, the `unreadable-file` diagnostic)."""
     global _stdin_text
-    if _stdin_text is None:
-        _stdin_text = sys.stdin.read()
-    return _stdin_text
+    if _stdin_text is not None:
+        return _stdin_text, None
+    if stdin_closed():
+        return None, stdin_closed_error()
+    try:
+        raw = getattr(sys.stdin, "buffer", None)
+        data = raw.read() if raw is not None else sys.stdin.read()   # a StringIO in tests
+        if isinstance(data, bytes):
+            if b"\x00" in data:
+                raise UnicodeError("binary input (contains NUL bytes)")
+            data = data.decode("utf-8-sig")
+    except (UnicodeError, ValueError):
+        return None, error("unreadable-file", f"`{STDIN_NAME}` is not UTF-8 text", None,
+                           help="gearlang reads UTF-8 text files; convert it first, e.g. "
+                                "`iconv -f latin1 -t utf-8 spec.gear | gearlang check -`")
+    except OSError as exc:
+        return None, error("unreadable-file", f"cannot read `{STDIN_NAME}`: {exc.strerror or exc}",
+                           None, help="name the spec's file in place of `-`")
+    _stdin_text = data
+    return data, None
+
+
+def stdin_text() -> str:
+    """Standard input's text, after stdin_source() read it without a problem."""
+    text, problem = stdin_source()
+    if text is None:
+        raise UnicodeError(problem.message if problem else "standard input is unreadable")
+    return text
+
+
+def stdin_closed_error(command: str = "check") -> Diagnostic:
+    """`-` names standard input, and it is closed: a misuse of the command (exit 2)."""
+    run = {"codegen": "codegen - -o model.py", "cad": "cad - -o out.step"}.get(command, f"{command} -")
+    return error("stdin-closed", "standard input is closed, so `-` names no spec", None,
+                 help=f"pipe the spec in (`gearlang {run} < spec.gear`) or name its file "
+                      f"in place of `-`")
+
+
+LOADED: list[str] = []
+"""Every file the compilations of this command read (real paths): what -o must not name."""
+
+
+def _remember(loaded: object) -> None:
+    seen = {id(loaded)}
+    todo = [loaded]
+    while todo:
+        one = todo.pop()
+        path = getattr(getattr(one, "source", None), "path", "")
+        if path and not path.startswith("<"):
+            LOADED.append(os.path.realpath(path))
+        for _, target in getattr(one, "imports", ()):
+            if id(target) not in seen:
+                seen.add(id(target))
+                todo.append(target)
 
 
 def compile_input(name: str, paths: list[Path]):
     """Compile the spec `name` (a path, or `-`: standard input named `<stdin>`, whose
-    imports resolve in the working folder); returns gearlang.frontend's Compilation."""
-    from gearlang.frontend import compile_file, compile_text
+    imports resolve in the working folder); returns gearlang.frontend's Compilation. The
+    files it read are added to LOADED."""
+    from gearlang.diagnostics import Diagnostics
+    from gearlang.frontend import Compilation, compile_loaded, search_paths
+    from gearlang.semantics.imports import Loader
 
+    diagnostics = Diagnostics()
+    loader = Loader(diagnostics, search_paths(paths))
     if name == STDIN:
-        return compile_text(stdin_text(), STDIN_NAME, include_paths=paths, folder=Path.cwd())
-    return compile_file(name, include_paths=paths)
+        text, problem = stdin_source()
+        if text is None:
+            diagnostics.add(problem)
+            return Compilation(None, diagnostics)
+        loaded = loader.load_text(text, STDIN_NAME, Path.cwd())
+    else:
+        loaded = loader.load_path(Path(name), name)
+    _remember(loaded)
+    return compile_loaded(loaded, diagnostics)
 
 
-def spec_files(names: list[str]) -> tuple[list[str], list[str]]:
-    """The files named, a folder standing for every `.gear` file under it (sorted);
-    returns (files, folders that hold none)."""
+def spec_files(names: list[str]) -> tuple[list[str], list[str], list[tuple[str, Diagnostic]]]:
+    """The files named, a folder standing for every `.gear` file under it (sorted; a
+    dangling `x.gear` link too, which then is `file-not-found`); returns (files, folders
+    that hold none, (folder, its `unreadable-file` diagnostic) for each subfolder that cannot
+    be read)."""
     out: list[str] = []
     empty: list[str] = []
+    problems: list[tuple[str, Diagnostic]] = []
     for name in names:
         if name != STDIN and Path(name).is_dir():
-            found = [str(p) for p in sorted(Path(name).rglob("*.gear")) if p.is_file()]
+            found = [str(p) for p in sorted(Path(name).rglob("*.gear"))
+                     if p.is_file() or (p.is_symlink() and not p.exists())]
+            unread: list[OSError] = []
+            for _ in os.walk(name, onerror=unread.append):
+                pass
+            for exc in unread:
+                problems.append((str(exc.filename), error("unreadable-file", f"cannot read the folder `{exc.filename}`: "
+                                      f"{exc.strerror or exc}", None,
+                                      help=f"make it readable (`chmod u+rx {exc.filename}`), or name "
+                                           "the files to check one by one")))
             out.extend(found)
-            if not found:
+            if not found and not unread:
                 empty.append(name)
         else:
             out.append(name)
-    return out, empty
+    return out, empty, problems
 
 
 def unknown_train(name: str, known: list[str]) -> Diagnostic:

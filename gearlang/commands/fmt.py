@@ -15,24 +15,15 @@ import sys
 import tempfile
 from pathlib import Path
 
-from gearlang.commands.common import EXIT_ERRORS, EXIT_OK, use_colour
+from gearlang.commands.common import EXIT_ERRORS, EXIT_OK, spec_files, stdin_source, usage, use_colour
 from gearlang.diagnostics import Diagnostic, GearlangError, error
 
 
-def _files(names: list[str]) -> list[str]:
-    """The files named, a folder standing for every `.gear` file under it (sorted)."""
-    out: list[str] = []
-    for name in names:
-        if name != "-" and Path(name).is_dir():
-            out.extend(str(p) for p in sorted(Path(name).rglob("*.gear")) if p.is_file())
-        else:
-            out.append(name)
-    return out
-
-
 def _read(name: str) -> tuple[str | None, Diagnostic | None]:
+    """The file's text exactly (a byte-order mark kept: the layout keeps it too), or the
+    diagnostic the front end gives a file it cannot read; `-` is standard input."""
     if name == "-":
-        return sys.stdin.read(), None
+        return stdin_source()
     path = Path(name)
     if not path.exists():
         return None, error("file-not-found", f"cannot find `{name}`", None, help="check the path")
@@ -41,10 +32,15 @@ def _read(name: str) -> tuple[str | None, Diagnostic | None]:
         if b"\x00" in raw:
             raise UnicodeError("binary file (contains NUL bytes)")
         return raw.decode("utf-8"), None
-    except (OSError, UnicodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-        return None, error("unreadable-file", f"cannot read `{name}`: {reason}", None,
+    except PermissionError:
+        return None, error("unreadable-file", f"cannot read `{name}`: permission denied", None,
+                           help="check the file's permissions")
+    except UnicodeError:
+        return None, error("unreadable-file", f"`{name}` is not UTF-8 text", None,
                            help="gearlang reads UTF-8 text files")
+    except OSError as exc:
+        return None, error("unreadable-file", f"cannot read `{name}`: {exc.strerror or exc}", None,
+                           help="check the path")
 
 
 def write_atomically(path: Path, text: str) -> None:
@@ -73,7 +69,13 @@ def run(args: argparse.Namespace) -> int:
     colour = use_colour(getattr(args, "color", "auto") or "auto")
     check = bool(getattr(args, "check", False))
     status = EXIT_OK
-    for name in _files(list(args.files)):
+    files, empty, unread = spec_files(list(args.files))
+    if empty:   # as `check` says it
+        return usage("fmt", f"no .gear file in {', '.join(empty)}")
+    if unread:   # a subfolder the scan could not see: an error, never a silent pass
+        sys.stderr.write(render_all([d for _, d in unread], colour))
+        status = EXIT_ERRORS
+    for name in files:
         text, problem = _read(name)
         if problem is not None or text is None:
             sys.stderr.write(render_all([problem] if problem else [], colour))

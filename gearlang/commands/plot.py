@@ -19,6 +19,7 @@ from pathlib import Path
 
 from gearlang.commands.common import (EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN, compile_input,
                                       include_paths, missing_extra, unknown_train, usage, use_colour)
+from gearlang.commands.outputs import clash, file_problem, folder_problem
 
 SUFFIXES = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
 """The -o suffixes that name one figure file (and its format)."""
@@ -68,6 +69,12 @@ def run(args: argparse.Namespace) -> int:
     if isinstance(target, str):
         return usage("plot", target)
     folder, file, formats = target
+    refused = (folder_problem(str(folder), "cannot-write-file", "the figures") if file is None else
+               file_problem(str(file), "cannot-write-file", "the figure", f"figure{file.suffix}")
+               or clash(file, [args.file], f"figure{file.suffix}"))
+    if refused is not None:   # before matplotlib and the analysis
+        sys.stderr.write(render_all([refused], colour))
+        return EXIT_USAGE
     missing = missing_extra("plot", "plot")
     if missing is not None:
         sys.stderr.write(render_all([missing], colour))
@@ -94,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        return usage("plot", f"cannot make the folder {folder}: {exc.strerror or exc}")
+        return _cannot_write(f"cannot make the folder `{folder}`: {exc.strerror or exc}", colour)
     kinds = _kinds(args)
     diagrams = tuple(k for k in KINDS if k in kinds)
     from gearlang.analysis.api import analyze_model
@@ -118,11 +125,15 @@ def run(args: argparse.Namespace) -> int:
         return out
 
     written: list[Path] = []
-    if file is None:
-        written = draw(folder)
-    else:
-        with tempfile.TemporaryDirectory(dir=folder, prefix=".gearlang-plot-") as scratch:
-            written = _place(draw(Path(scratch)), file)
+    try:
+        if file is None:
+            written = draw(folder)
+        else:
+            with tempfile.TemporaryDirectory(dir=folder, prefix=".gl-") as scratch:
+                written = _place(draw(Path(scratch)), file)
+    except OSError as exc:   # a figure's name over the limit, the disk full: the figures written stay
+        return _cannot_write(f"cannot write the figures to `{exc.filename2 or exc.filename or file or folder}`: "
+                             f"{exc.strerror or exc}", colour)
     for path in written:
         print(path)
     if not written:
@@ -130,6 +141,16 @@ def run(args: argparse.Namespace) -> int:
                          " to this file)\n" if kinds != {"pairs"} else
                          "gearlang: nothing to plot (no circular or noncircular pairs with geometry)\n")
     return EXIT_ERRORS if refused else EXIT_OK
+
+
+def _cannot_write(message: str, colour: bool) -> int:
+    """An output that cannot be written: the `cannot-write-file` diagnostic, exit 2."""
+    from gearlang.diagnostics import error
+    from gearlang.diagnostics.render import render_all
+
+    sys.stderr.write(render_all([error("cannot-write-file", message, None,
+                                       help="choose a shorter name or a writable folder for -o")], colour))
+    return EXIT_USAGE
 
 
 def _kinds(args: argparse.Namespace) -> set[str]:

@@ -21,9 +21,10 @@ from typing import Any
 
 from gearlang.atomic import write_text
 
-from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, STDIN,
+from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, LOADED, STDIN,
                                       compile_input, display_name, include_paths, internal_error,
                                       stdin_text, use_colour)
+from gearlang.commands.outputs import clash, file_problem, folder_problem
 from gearlang.diagnostics import Diagnostic, Severity, did_you_mean, error
 
 
@@ -126,9 +127,14 @@ def run(args: argparse.Namespace) -> int:
     if (args.keep is not None and args.keep < 1) or (args.workers is not None and args.workers < 1):
         sys.stderr.write("gearlang search: error: --keep and --workers take a positive number\n")
         return EXIT_USAGE
-    if args.write and Path(args.write).exists() and not Path(args.write).is_dir():   # before the sweep
-        sys.stderr.write(f"gearlang search: error: --write takes a folder for the designs; {args.write!r} "
-                         "is a file\n")
+    refused = None   # before the sweep: a typo in -o or --write costs a second
+    if output:
+        refused = file_problem(output, "cannot-write-report", "the results", "results.json") or \
+            clash(output, [args.file], "results.json")
+    if refused is None and args.write:
+        refused = folder_problem(args.write, "cannot-write-file", "the designs", "--write")
+    if refused is not None:
+        sys.stderr.write(render_all([refused], colour))
         return EXIT_USAGE
     diagnostics: list[Diagnostic] = []
     try:
@@ -140,7 +146,12 @@ def run(args: argparse.Namespace) -> int:
         train, problem_diag = _pick_train(compilation.model, args.train)
         if problem_diag is not None:
             sys.stderr.write(render_all(diagnostics + [problem_diag], colour))
-            return EXIT_USAGE if problem_diag.code == "unknown-train" else EXIT_ERRORS
+            # no train at all is a misuse of `search`, as of `states` and `cad`
+            return EXIT_USAGE if problem_diag.code in ("unknown-train", "nothing-to-search") else EXIT_ERRORS
+        refused = _overwrites_input(args, output, train.name)
+        if refused is not None:
+            sys.stderr.write(render_all(diagnostics + [refused], colour))
+            return EXIT_USAGE
         return _search(args, train, diagnostics, fmt, output, colour)
     except KeyboardInterrupt:
         return 130
@@ -182,11 +193,27 @@ def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic],
             help="start one (`dask scheduler`, then `dask worker ADDRESS` on each machine) and "
                  "pass its address, e.g. --scheduler tcp://10.0.0.5:8786; or run here with "
                  "--workers N")], colour))
-        return EXIT_ERRORS
+        return EXIT_USAGE   # where the command is told to run, not the spec
+    if result.stopped_verifying:   # Ctrl-C while the kept designs were re-verified
+        shown_so_far = to_json(result, problem, report_path(display_name(str(args.file))), shown, [])
+        sys.stdout.write(json.dumps(shown_so_far, indent=2, ensure_ascii=False) + "\n" if fmt == "json"
+                         else text_table(result, problem))
+        sys.stderr.write("gearlang search: interrupted while re-verifying the designs; "
+                         + (f"-o {output} " if output else "") + ("and " if output and args.write else "")
+                         + (f"--write {args.write} " if args.write else "")
+                         + ("not written\n" if output or args.write else "nothing written\n"))
+        return 130
     written: list[str] = []
     if args.write:
         text = stdin_text() if args.file == STDIN else Path(args.file).read_text(encoding="utf-8")
-        written, missing = write_designs(args.write, text, train, problem, result, display_name(str(args.file)))
+        try:
+            written, missing = write_designs(args.write, text, train, problem, result,
+                                             display_name(str(args.file)))
+        except OSError as exc:
+            sys.stderr.write(render_all([error(
+                "cannot-write-file", f"cannot write the designs into `{args.write}`: "
+                f"{exc.strerror or exc}", None, help="choose a writable folder for --write")], colour))
+            return EXIT_USAGE
         if missing:
             result.notes.append("declared in an imported file, left as written: "
                                 + ", ".join(f"`{m}`" for m in missing))
@@ -212,5 +239,20 @@ def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic],
             sys.stderr.write(render_all([error(
                 "cannot-write-report", f"cannot write the results to `{output}`: {exc.strerror or exc}",
                 None, help="choose a writable path for -o")], colour))
-            return EXIT_ERRORS
+            return EXIT_USAGE
     return EXIT_OK
+
+
+def _overwrites_input(args: argparse.Namespace, output: str | None, train: str) -> Diagnostic | None:
+    """`output-is-input` when -o, or a design `--write` would write (DIR/<train>_<n>.gear),
+    is a file the compilation read."""
+    refused = clash(output, LOADED, "results.json") if output else None
+    if refused is None and args.write and Path(args.write).is_dir():
+        for read in LOADED:
+            name = Path(read).name
+            if Path(read).parent.exists() and os.path.samefile(Path(read).parent, args.write) and \
+                    name.startswith(f"{train}_") and name[len(train) + 1:-5].isdigit() and name.endswith(".gear"):
+                return error("output-is-input", f"--write {args.write} would write over `{read}`, which "
+                             "this command reads: a design is named <train>_<rank>.gear", None,
+                             help=f"write the designs into another folder, e.g. --write {args.write.rstrip('/')}-designs")
+    return refused
