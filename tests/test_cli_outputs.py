@@ -92,6 +92,8 @@ def test_a_write_through_dev_stdout_is_no_rename() -> None:
 
 
 def test_o_to_dev_stdout_reaches_standard_output(pair: Path, tmp_path: Path) -> None:
+    if not os.path.islink("/dev/stdout"):   # a machine whose /dev/stdout was replaced by a file
+        pytest.skip("this machine's /dev/stdout is not the link to the process's standard output")
     done = subprocess.run([sys.executable, "-m", "gearlang", "analyze", str(pair), "-o", "/dev/stdout",
                            "--format", "text"], capture_output=True, text=True, cwd=tmp_path,
                           env={**os.environ, "PYTHONPATH": str(ROOT)}, timeout=120)
