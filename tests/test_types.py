@@ -17,7 +17,7 @@ CLEAN = (
     "gearlang/exact.py", "gearlang/units.py",
     "gearlang/syntax", "gearlang/model", "gearlang/semantics",
     "gearlang/analysis/constraints", "gearlang/analysis/losses", "gearlang/analysis/geometry",
-    "gearlang/analysis/noncircular",
+    "gearlang/analysis/noncircular", "gearlang/analysis/kinematics",
 )
 """The rooms mypy passes; add one here when it is made clean."""
 

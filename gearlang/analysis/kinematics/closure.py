@@ -84,6 +84,7 @@ def mesh_row(edge: MeshEdge, ground: str, bevel_sign: int = -1, side: int = 1,
     a pinion below its rack's pitch line (`rack_side`); `tilted` a bevel pinion on the
     carrier, at the shaft angle to it (senses.tilt)."""
     a, b, c = edge.a, edge.b, edge.carrier
+    assert c is not None   # Closure writes no row for a mesh without a carrier
     if edge.kind is MeshKind.RACK:
         rack_first = edge.gear_a.kind is GearKind.RACK
         gear, rack, pinion = (edge.gear_b, a, b) if rack_first else (edge.gear_a, b, a)
@@ -96,6 +97,7 @@ def mesh_row(edge: MeshEdge, ground: str, bevel_sign: int = -1, side: int = 1,
             terms = [(b, sympy.Integer(1)), (a, -g), (c, g - 1)]
         else:
             na, nb = edge.gear_a.teeth, edge.gear_b.teeth
+            assert na is not None and nb is not None   # Closure's _has_teeth
             s = _sign(edge, bevel_sign)
             snb = s * nb
             terms = [(a, na), (b, snb)]
@@ -138,6 +140,7 @@ def linear_row(edge: MeshEdge, ground: str, bevel_sign: int = -1,
         return None
     s = _sign(edge, bevel_sign)
     terms = [(edge.a, linear([(1, na)])), (edge.b, linear([(s, nb)]))]
+    assert edge.carrier is not None   # Closure writes no row for a mesh without a carrier
     if edge.carrier != ground:
         ta = Fraction(int(share.p), int(share.q)) if edge.a == tilted else 1
         tb = Fraction(int(share.p), int(share.q)) if edge.b == tilted else 1

@@ -18,7 +18,7 @@ import heapq
 import random
 from fractions import Fraction
 from functools import lru_cache
-from typing import TYPE_CHECKING, Union
+from typing import TYPE_CHECKING, TypeGuard, Union, overload
 
 import sympy
 from sympy.core.basic import ordering_of_classes
@@ -38,7 +38,7 @@ class Coef:
 
     __slots__ = ("index", "coeff", "factors", "terms", "probe", "leafy")
 
-    def __init__(self, index: int, coeff: Fraction | int, factors: tuple, terms: tuple | None,
+    def __init__(self, index: int, coeff: Fraction | int, factors: Factors, terms: tuple[Atom, ...] | None,
                  probe: int | None):
         self.index, self.coeff, self.factors, self.terms, self.probe = (
             index, coeff, factors, terms, probe)
@@ -64,7 +64,7 @@ class Linear:
 
     __slots__ = ("terms", "constant", "_key", "_hash", "_expr")
 
-    def __init__(self, terms: dict, constant: Fraction | int = 0):
+    def __init__(self, terms: dict[Expr, Fraction | int], constant: Fraction | int = 0):
         self.terms, self.constant = terms, constant
         self._key = (frozenset(terms.items()), constant)
         self._hash = hash(self._key)
@@ -87,10 +87,10 @@ class Linear:
         return self._expr
 
 
-def linear(pairs: list[tuple[Fraction | int, object]]) -> object:
+def linear(pairs: list[tuple[Fraction | int, object]]) -> Atom | None:
     """sum(q * x) over numbers, symbols and Linears, as the simplest atom: a number, a
     symbol (coefficient 1, no constant) or a Linear; None if some x is none of these."""
-    terms: dict = {}
+    terms: dict[Expr, Fraction | int] = {}
     constant: Fraction | int = 0
     for q, x in pairs:
         if isinstance(x, (int, Fraction)):
@@ -102,7 +102,7 @@ def linear(pairs: list[tuple[Fraction | int, object]]) -> object:
         elif isinstance(x, sympy.Symbol):
             terms[x] = terms.get(x, 0) + q
         elif isinstance(x, sympy.Basic) and x.is_Rational:
-            constant += q * to_atom(x)
+            constant += q * _rational(x)
         else:
             return None
     terms = {sym: c for sym, c in terms.items() if c != 0}
@@ -125,10 +125,11 @@ def as_sympy(x: object) -> Expr:
 
 
 Atom = Union[int, Fraction, Expr, Linear, Coef]
+Factors = tuple[tuple[Atom, int], ...]   # a product's (factor, exponent) pairs, no numbers
 Table = dict  # base (sympy) -> integer exponent
 
 
-def is_number(x: Atom) -> bool:
+def is_number(x: Atom) -> TypeGuard[int | Fraction]:
     """An int or a Fraction (by type: an isinstance against Fraction's ABC costs more)."""
     return type(x) is int or type(x) is Fraction
 
@@ -138,11 +139,16 @@ def to_atom(expr: Expr) -> Atom:
     if isinstance(expr, (int, Fraction)):
         return expr
     if expr.is_Rational:
-        return int(expr.p) if expr.q == 1 else Fraction(int(expr.p), int(expr.q))
+        return _rational(expr)
     return expr
 
 
-def _sympy_number(q: Atom) -> Expr:
+def _rational(expr: Expr) -> int | Fraction:
+    """A sympy Rational as an int or a Fraction."""
+    return int(expr.p) if expr.q == 1 else Fraction(int(expr.p), int(expr.q))
+
+
+def _sympy_number(q: Fraction | int) -> Expr:
     if isinstance(q, int):
         return sympy.Integer(q)
     return sympy.Rational(q.numerator, q.denominator)
@@ -157,28 +163,32 @@ class Arena:
 
     def __init__(self, seed: int = 20261213):
         self.count = 0
-        self._leaf_probe: dict[Expr, int | None] = {}
+        self._leaf_probe: dict[Expr | Linear, int | None] = {}
         self._inverse: dict[int, int] = {}                  # probe -> its inverse mod PRIME
         self._random = random.Random(seed)
-        self._sum_expr: dict[Coef, Expr] = {}                # a sum below a product, resolved
+        self._sum_expr: dict[Coef, Expr | Linear] = {}       # a sum below a product, resolved
         self._ready: set[Coef] = set()                       # every sum below it resolved
-        self._resolved: dict[tuple[Coef, Expr | None], Expr] = {}
+        self._resolved: dict[tuple[Coef, Expr | None], Expr | Linear] = {}
 
     # ------------------------------------------------------------ probes
+    @overload
+    def value(self, x: int | Fraction) -> int: ...
+    @overload
+    def value(self, x: Atom) -> int | None: ...
+
     def value(self, x: Atom) -> int | None:
         """The atom at the probe point, modulo PRIME; None when it is not a rational function."""
-        kind = type(x)
-        if kind is Coef:
+        if type(x) is Coef:
             return x.probe
-        if kind is int:
+        if type(x) is int:
             return x % PRIME
-        if kind is Fraction:
+        if type(x) is Fraction:
             return x.numerator * pow(x.denominator, -1, PRIME) % PRIME
         if x not in self._leaf_probe:
             if isinstance(x, Linear):
                 total = self.value(x.constant)
                 for sym, c in x.terms.items():
-                    total = (total + self.value(c) * self._expr_value(sym)) % PRIME
+                    total = (total + self.value(c) * self._symbol_value(sym)) % PRIME
                 self._leaf_probe[x] = total
             else:
                 self._leaf_probe[x] = self._expr_value(x)
@@ -186,11 +196,9 @@ class Arena:
 
     def _expr_value(self, expr: Expr) -> int | None:
         if expr.is_Rational:
-            return self.value(to_atom(expr))
+            return self.value(_rational(expr))
         if expr.is_Symbol:
-            if expr not in self._leaf_probe:
-                self._leaf_probe[expr] = 2 + self._random.getrandbits(60)   # in [2, PRIME - 1)
-            return self._leaf_probe[expr]
+            return self._symbol_value(expr)
         if expr.is_Add or expr.is_Mul:
             total = 0 if expr.is_Add else 1
             for arg in expr.args:
@@ -205,6 +213,13 @@ class Arena:
                 return None
             return pow(base, int(expr.exp), PRIME)
         return None
+
+    def _symbol_value(self, sym: Expr) -> int:
+        """A param's random value, drawn on first use."""
+        v = self._leaf_probe.get(sym)
+        if v is None:
+            v = self._leaf_probe[sym] = 2 + self._random.getrandbits(60)   # in [2, PRIME - 1)
+        return v
 
     def is_zero(self, x: Atom) -> bool:
         if is_number(x):
@@ -224,12 +239,13 @@ class Arena:
         return sympy.simplify(self.resolve(a) - self.resolve(b)) == 0
 
     # ------------------------------------------------------------ arithmetic
-    def _node(self, coeff: Fraction | int, factors: tuple, terms: tuple | None, probe: int | None) -> Coef:
+    def _node(self, coeff: Fraction | int, factors: Factors, terms: tuple[Atom, ...] | None,
+              probe: int | None) -> Coef:
         node = Coef(self.count, coeff, factors, terms, probe)
         self.count += 1
         return node
 
-    def _product(self, coeff: Fraction | int, factors: tuple, probe: int | None) -> Atom:
+    def _product(self, coeff: Fraction | int, factors: Factors, probe: int | None) -> Atom:
         """coeff * prod(f ** e) as an atom: a number, a lone factor, or a product node;
         `probe` is its value, which the caller has from its operands' probes."""
         if not factors:
@@ -266,12 +282,14 @@ class Arena:
             return self.scale(b, a)
         va, vb = self.value(a), self.value(b)
         probe = None if va is None or vb is None else va * vb % PRIME
-        a_open, b_open = type(a) is Coef and a.leafy, type(b) is Coef and b.leafy
-        if a_open or b_open:   # a small product of leaves is opened, so that N/N cancels
-            table: dict = {}
-            for f, e in (a.factors if a_open else ((a, 1),)) + (b.factors if b_open else ((b, 1),)):
+        a_open = a if type(a) is Coef and a.leafy else None
+        b_open = b if type(b) is Coef and b.leafy else None
+        if a_open is not None or b_open is not None:   # a small product of leaves is opened, so that N/N cancels
+            table: dict[Atom, int] = {}
+            for f, e in ((a_open.factors if a_open is not None else ((a, 1),))
+                         + (b_open.factors if b_open is not None else ((b, 1),))):
                 table[f] = table.get(f, 0) + e
-            coeff = (a.coeff if a_open else 1) * (b.coeff if b_open else 1)
+            coeff = (a_open.coeff if a_open is not None else 1) * (b_open.coeff if b_open is not None else 1)
             return self._product(coeff, tuple((f, e) for f, e in table.items() if e != 0), probe)
         if a is b:
             return self._node(1, ((a, 2),), None, probe)
@@ -301,13 +319,15 @@ class Arena:
         if constant == 0 and len(others) == 1:
             return others[0]
         terms = tuple(others) + ((constant,) if constant != 0 else ())
-        probe: int | None = 0
+        probe: int | None = None
+        total = 0
         for x in terms:
             v = self.value(x)
             if v is None:
-                probe = None
                 break
-            probe = (probe + v) % PRIME
+            total = (total + v) % PRIME
+        else:
+            probe = total
         node = self._node(1, (), terms, probe)
         if probe == 0 or (probe is None and sympy.simplify(self.resolve(node)) == 0):
             return 0
@@ -353,6 +373,7 @@ class Arena:
     def _sum(self, s: Coef, times: Expr | None) -> Expr | Linear:
         """A sum as the product of its terms' common factors and the sum of what is left;
         a sum of multiples of params and Linears is a Linear (no sympy)."""
+        assert s.terms is not None   # called for sum nodes only
         tables = [self._term_table(t, times) for t in s.terms]
         if times is None and all(len(table) <= 1 and all(e == 1 for e in table.values())
                                  for _, table in tables):
@@ -379,10 +400,10 @@ class Arena:
             table[times] = 1
         return coeff, table
 
-    def _base(self, f: Atom) -> Expr:
+    def _base(self, f: Atom) -> Expr | Linear:
         return self._sum_expr[f] if isinstance(f, Coef) else f
 
-    def _table(self, x: Coef, times: Expr | None) -> tuple[Fraction, Table]:
+    def _table(self, x: Coef, times: Expr | None) -> tuple[Fraction | int, Table]:
         """A product (times `times`) as (coefficient, {base: exponent}), bases free of nodes.
         The products below are walked newest first, each once with its exponent summed over
         the paths to it; one already resolved is taken whole (with `times` if it has it)."""

@@ -110,6 +110,7 @@ def on_line_of_centres(x: dict[str, Point]) -> bool:
 def pitch_point(edge: MeshEdge, x: dict[str, Point]) -> Point | None:
     """c_a + (c_b - c_a) g/(g - 1), g = -/+ N_a/N_b relative to the carrier (Eq. 1.4-1.5)."""
     sign = 1 if edge.kind is MeshKind.INTERNAL else -1
+    assert edge.gear_a.teeth is not None and edge.gear_b.teeth is not None   # parallel_axes
     g = sign * edge.gear_a.teeth / edge.gear_b.teeth
     if g == 1:
         return None   # equal internal teeth: no finite pitch point
@@ -196,6 +197,7 @@ def instant_centers(graph: MechanismGraph, speeds: dict[str, Expr]
     centers: list[InstantCenter] = []
     for i, j in combinations([b for b in reps if b in field], 2):
         key = frozenset((i, j))
+        point: Point | None
         if key in primary:
             point, source, eq = primary[key]
             kind = "primary"

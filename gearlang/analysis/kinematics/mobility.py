@@ -116,8 +116,9 @@ def mobility(graph: MechanismGraph, closure: Closure) -> tuple[Mobility, list[dg
             f"relative to `{train.ground}`", train.span,
             help=f"give a member a joint that lets it move, e.g. `revolute {member} -> {train.ground}`"))
     elif effective == 0:
-        labels = [dg.Label(closure.relations[e].span, "this mesh closes a circuit that locks")
-                  for e in sol.eliminating[:3]]
+        # a mesh's relation always has its span: the filter only tells mypy so
+        labels = [dg.Label(span, "this mesh closes a circuit that locks")
+                  for e in sol.eliminating[:3] if (span := closure.relations[e].span) is not None]
         diags.append(dg.error(
             "over-constrained", f"train `{train.name}` cannot move: its meshes lock every member",
             train.span, labels=labels,
@@ -125,8 +126,8 @@ def mobility(graph: MechanismGraph, closure: Closure) -> tuple[Mobility, list[dg
     stuck = locked_bodies(graph, sol)
     if effective > 0 and stuck:
         labels = [dg.Label(graph.nodes[b]["span"], f"`{b}` cannot turn") for b in stuck[1:4]]
-        labels += [dg.Label(closure.relations[e].span, "this mesh closes a circuit that locks")
-                   for e in sol.eliminating[:2]]
+        labels += [dg.Label(span, "this mesh closes a circuit that locks")
+                   for e in sol.eliminating[:2] if (span := closure.relations[e].span) is not None]
         diags.append(dg.error(
             "over-constrained",
             f"{', '.join(f'`{b}`' for b in stuck[:4])} cannot move: the meshes among them lock",

@@ -75,10 +75,13 @@ def rack_side(graph: MechanismGraph, edge: MeshEdge, radius: Callable[[object], 
     the first of its pinions on that base with a stated place. A pinion above the line
     turning positively moves the line towards +X (v = w r), one below it towards -X."""
     rack, pinion = (edge.a, edge.b) if edge.gear_a.kind is GearKind.RACK else (edge.b, edge.a)
-    if rack not in graph.parent or pinion not in graph.parent or graph.parent[pinion][1].position is None:
+    if rack not in graph.parent or pinion not in graph.parent:
+        return 1
+    pinion_base, pinion_joint = graph.parent[pinion]
+    if pinion_joint.position is None:
         return 1
     base, slide = graph.parent[rack]
-    if graph.parent[pinion][0] != base:
+    if pinion_base != base:
         return 1
     line = graph.train.bind(slide.position[1]) if slide.position is not None else None
     if line is None:
@@ -86,11 +89,14 @@ def rack_side(graph: MechanismGraph, edge: MeshEdge, radius: Callable[[object], 
             if other.kind is MeshKind.RACK and rack in (other.a, other.b):
                 first = other.b if other.a == rack else other.a
                 gear = other.gear_b if other.a == rack else other.gear_a
-                if first in graph.parent and graph.parent[first][0] == base \
-                        and graph.parent[first][1].position is not None:
-                    line = graph.train.bind(graph.parent[first][1].position[1]) - radius(gear)
+                if first not in graph.parent:
+                    continue
+                first_base, first_joint = graph.parent[first]
+                if first_base == base and first_joint.position is not None:
+                    line = graph.train.bind(first_joint.position[1]) - radius(gear)
                     break
-    below = as_expr(graph.train.bind(graph.parent[pinion][1].position[1]) - line)
+    assert line is not None   # the loop meets this edge, whose pinion has a place on `base`
+    below = as_expr(graph.train.bind(pinion_joint.position[1]) - line)
     return -1 if below.is_negative else 1
 
 

@@ -10,7 +10,7 @@ output (Table 1.3) and the linear relation of the main members' speeds (Eq. 1.23
 from __future__ import annotations
 
 from itertools import combinations
-from typing import TYPE_CHECKING, Iterable
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 import sympy
 
@@ -142,8 +142,8 @@ class Engine:
         import networkx as nx   # only for a fixed-axis path that exists: off most check paths
 
         paths = nx.Graph()
-        for x, y, edge in links:
-            paths.add_edge(x, y, edge=edge)
+        for x, y, link in links:
+            paths.add_edge(x, y, edge=link)
         nodes = nx.shortest_path(paths, src[0], dst[0])
         stages: list[Stage] = []
         drivers, driven, idlers = [], [], []
@@ -210,7 +210,7 @@ def _rate(form: dict, w_in: sympy.Symbol) -> Expr | None:
     return None if any(s != w_in for s in form) else form.get(w_in, sympy.Integer(0))
 
 
-def _connected(links: list[tuple[str, str, object]], src: str, dst: str) -> bool:
+def _connected(links: Sequence[tuple[str, str, object]], src: str, dst: str) -> bool:
     """Whether `links` join `src` to `dst` (a search, before networkx picks the path)."""
     near: dict[str, list[str]] = {}
     for x, y, _ in links:

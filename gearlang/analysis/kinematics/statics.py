@@ -54,7 +54,7 @@ def torques(closure: Closure, loads: Mapping[str, Expr], held: Iterable[str] = (
     if not given and unknown:  # default: everything in terms of the first member's torque
         first = next(iter(unknown))
         given[first] = unknown.pop(first)
-    total = {n: given.get(n, unknown.get(n)) for n in bodies}
+    total = {n: given[n] if n in given else unknown[n] for n in bodies}   # each is one or the other
     forms = {b: sol.form(b) for b in bodies.values()}
     equations = []
     for q in sol.free:
