@@ -16,8 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CLEAN = (
     "gearlang/exact.py", "gearlang/units.py",
     "gearlang/syntax", "gearlang/model", "gearlang/semantics",
-    "gearlang/analysis/constraints", "gearlang/analysis/losses", "gearlang/analysis/geometry",
-    "gearlang/analysis/noncircular", "gearlang/analysis/kinematics",
+    "gearlang/analysis",
 )
 """The rooms mypy passes; add one here when it is made clean."""
 

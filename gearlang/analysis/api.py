@@ -145,6 +145,7 @@ def _in_stdlib(file: str) -> bool:
 
 
 def _origin(train: Train, d: dg.Diagnostic) -> tuple:
+    assert d.span is not None   # at_the_call asks only of a located diagnostic
     for name in re.findall(r"`([A-Za-z_][\w.]*)", d.message):
         body = name if name in train.bodies else (train.gears[name].body if name in train.gears else None)
         if body is not None and train.origins.get(body):
@@ -168,8 +169,8 @@ def run_hooks(train: Train, analysis: TrainAnalysis, budget: TrainBudget | None 
 
     for function, slot in HOOKS:
         items, diags = budget.run(HOOK_PARTS[slot],
-                                  lambda f=function, s=slot: call(s, f, train, analysis),
-                                  numeric=lambda f=function: numeric(f), default=([], []))
+                                  partial(call, slot, function, train, analysis),
+                                  numeric=partial(numeric, function), default=([], []))
         getattr(analysis, slot).extend(items)
         analysis.diagnostics.extend(diags)
 
@@ -211,7 +212,7 @@ def analyze_train(train: Train, budget: TrainBudget | None = None, report: bool 
     asked: set[str] = set()
     for index, block in enumerate(train.analyses, 1):   # each block its own question
         ratios, verdicts, ratio_diags = budget.run(
-            "the ratios", lambda b=block, i=index: block_ratios(engine, b, i, mob.effective),
+            "the ratios", partial(block_ratios, engine, block, index, mob.effective),
             default=([], [], []))
         ta.ratios.extend(ratios)
         ta.states.extend(verdicts)
@@ -231,7 +232,7 @@ def analyze_train(train: Train, budget: TrainBudget | None = None, report: bool 
     for index, block in enumerate(train.analyses, 1):
         if block.drives:
             moving, drive_diags = budget.run(
-                "the drives", lambda b=block, i=index: block_drives(engine, b, i), default=([], []))
+                "the drives", partial(block_drives, engine, block, index), default=([], []))
             ta.motions.extend(moving)
             ta.diagnostics.extend(drive_diags)
     if report and ta.speeds:

@@ -189,7 +189,7 @@ def finish(value: T) -> T:
     """A numeric route's number: exact when rational, else a 30-digit decimal (when real)."""
     if isinstance(value, sympy.Expr) and value.is_number and not value.is_Rational:
         decimal = value.evalf(30)
-        return decimal if decimal.is_Float else value  # type: ignore[return-value]
+        return decimal if decimal.is_Float else value
     return value
 
 

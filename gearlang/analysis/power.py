@@ -298,6 +298,7 @@ def _flow(train: Train, analysis: Analysis, state: str | None) -> tuple[PowerFlo
     pc = None
     if setting is not None:
         sun, ring1, ring2 = (train.bind(train.gears[g].teeth) for g in setting)
+        assert sun is not None and ring1 is not None and ring2 is not None   # find_clusters: toothed gears only
         pc = sympy.cancel((sun + ring1) / (ring2 - ring1)) if ring2 != ring1 else None
     return PowerFlow(train.name, analysis.inputs[0], analysis.outputs[0], held, g, speed, torque,
                      found[sink], power_in, tuple(meshes),

@@ -234,7 +234,7 @@ def _compare(requirement: Requirement, train: Train, analysis: Any) -> tuple[Req
         tolerance = as_expr(tolerance * sympy.Abs(right))   # `+- 0.5%`: of the required value
     satisfied = _holds(left, op, right, tolerance)
     bound = f"{op} {_number(right)}" + (f" +- {sympy.sstr(tolerance)}" if tolerance is not None else "")
-    if tolerance is not None and getattr(requirement, "relative", False):
+    if share is not None and getattr(requirement, "relative", False):   # share: the tolerance as given
         bound += f" ({float(share * 100):g}%)"
     detail = f"measured {_number(left)}, required {bound}"
     unit = next((u for side in (requirement.left, requirement.right)

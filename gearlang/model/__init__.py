@@ -17,11 +17,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Union, overload
 
 import sympy
 
 from gearlang.display import Displayable
+from gearlang.model.bindings import resolve_bindings
 from gearlang.model.dump import dump_train
 from gearlang.source import Span
 
@@ -276,6 +277,10 @@ CHECK_NAMES: tuple[str, ...] = (
     "fergusson_assembly", "harmonic_teeth", "assembles", "no_undercut")
 
 
+MeasureOption = Union[str, tuple[str, ...], Expr]
+"""A measure's option: a state's name, the held bodies' names, or a value (`block = 1`)."""
+
+
 @dataclass(frozen=True, slots=True)
 class Measure:
     """A quantity named in a `require`: `ratio(a -> b, held = [c], state = s)`,
@@ -283,10 +288,15 @@ class Measure:
 
     function: str
     args: tuple[str, ...]        # body or gear names, in order
-    options: tuple[tuple[str, object], ...]  # (name, str | tuple[str, ...] | Expr)
+    options: tuple[tuple[str, MeasureOption], ...]
     span: Span
 
-    def option(self, name: str, default: object = None) -> object:
+    @overload
+    def option(self, name: str) -> MeasureOption | None: ...
+    @overload
+    def option(self, name: str, default: MeasureOption) -> MeasureOption: ...
+
+    def option(self, name: str, default: MeasureOption | None = None) -> MeasureOption | None:
         for key, value in self.options:
             if key == name:
                 return value
@@ -396,10 +406,15 @@ class Train:
         """Each parameter symbol that has a value -> that value (fully substituted, SI)."""
         cached = self._cache.get("bindings")
         if cached is None:
-            cached = _resolve_bindings(
+            cached = resolve_bindings(
                 {p.symbol: p.value for p in self.params.values() if p.value is not None})
             self._cache["bindings"] = cached
         return dict(cached)
+
+    @overload
+    def bind(self, expr: None) -> None: ...
+    @overload
+    def bind(self, expr: Expr) -> Expr: ...
 
     def bind(self, expr: Expr | None) -> Expr | None:
         """`expr` with every parameter that has a value replaced by it."""
@@ -445,23 +460,6 @@ class Model(Displayable):
 def _file_name(path: str) -> str:
     """The last part of a path as the user gave it (`<string>` stays as it is)."""
     return path.replace("\\", "/").rsplit("/", 1)[-1] or path
-
-
-def _resolve_bindings(raw: dict[sympy.Symbol, Expr]) -> dict[sympy.Symbol, Expr]:
-    """Substitute values that name other parameters, dependencies first (no recursion)."""
-    import graphlib
-
-    graph = {s: {d for d in v.free_symbols if d in raw and d != s} for s, v in raw.items()}
-    try:
-        order = list(graphlib.TopologicalSorter(graph).static_order())
-    except graphlib.CycleError:  # the front end reports cycles; keep the values as written
-        return dict(raw)
-    out: dict[sympy.Symbol, Expr] = {}
-    for symbol in order:
-        value = raw[symbol]
-        used = {d: out[d] for d in graph[symbol] if d in out}
-        out[symbol] = value.xreplace(used) if used else value
-    return out
 
 
 def _bind_train(train: Train) -> Train:

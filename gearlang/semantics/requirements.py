@@ -161,7 +161,7 @@ class RequirementBuilder:
 
     def _measure(self, node: ast.Call) -> m.Measure | None:
         args: list[str] = []
-        options: list[tuple[str, object]] = []
+        options: list[tuple[str, m.MeasureOption]] = []
         for arg in node.args:
             if isinstance(arg, (ast.ArgPath, ast.ArgMesh)):
                 want = ("body", "gear", "ground") if isinstance(arg, ast.ArgPath) else ("gear", "body")
@@ -211,7 +211,7 @@ class RequirementBuilder:
                     return None
         return m.Measure(node.func.text, tuple(args), tuple(options), node.span)
 
-    def _option(self, name: str, expr: ast.Expr) -> object | None:
+    def _option(self, name: str, expr: ast.Expr) -> m.MeasureOption | None:
         if name == "state":
             if isinstance(expr, ast.Number) and expr.value.denominator == 1:  # `state = 1`
                 number = ast.Name(expr.span.text, expr.span)
