@@ -241,15 +241,17 @@ class _Mover:
 
     def _object(self, obj: Any) -> Any:
         cls = type(obj)
-        if isinstance(obj, (dict, list)):    # OrderedDict, defaultdict, a list subclass
-            out = copy.copy(obj)
-            self.memo[id(obj)] = out
-            if isinstance(obj, dict):
-                out.clear()
-                out.update((self(k), self(v)) for k, v in obj.items())
-            else:
-                out[:] = [self(v) for v in obj]
-            return out
+        if isinstance(obj, dict):    # OrderedDict, defaultdict
+            table = copy.copy(obj)
+            self.memo[id(obj)] = table
+            table.clear()
+            table.update((self(k), self(v)) for k, v in obj.items())
+            return table
+        if isinstance(obj, list):    # a list subclass
+            items = copy.copy(obj)
+            self.memo[id(obj)] = items
+            items[:] = [self(v) for v in obj]
+            return items
         if isinstance(obj, tuple) or not (hasattr(obj, "__dict__") or _slots(cls)):
             raise Unmappable(f"cannot copy a {cls.__name__}")
         try:
@@ -298,7 +300,9 @@ def transplant(result: Any, old_model: object, new_model: object,
             moves[path] = offset_map(text, source.original, edited)
     walked = None if pairs is None else pairs.get((id(old_model), id(new_model)))
     if walked is None or walked[0] is not old_model or walked[1] is not new_model:
-        walked = (old_model, new_model, {}, {})   # the models held: their ids stay theirs
+        counterparts: dict[int, object] = {}
+        spans: dict[tuple[str, int, int], Span] = {}
+        walked = (old_model, new_model, counterparts, spans)   # the models held: their ids stay theirs
         _pair(old_model, new_model, walked[2], walked[3])
         if pairs is not None:
             pairs[(id(old_model), id(new_model))] = walked
