@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CLEAN = (
     "gearlang/exact.py", "gearlang/units.py",
     "gearlang/syntax", "gearlang/model", "gearlang/semantics",
-    "gearlang/analysis", "gearlang/session",
+    "gearlang/analysis", "gearlang/session", "gearlang/report",
 )
 """The rooms mypy passes; add one here when it is made clean."""
 

@@ -161,7 +161,7 @@ def _convert(name: str, val: Any) -> Any:
 
 
 def _rows(item: Any) -> list[dict[str, Any]]:
-    rows = []
+    rows: list[dict[str, Any]] = []
     if not hasattr(item, "rows"):
         return rows
     for row in item.rows():

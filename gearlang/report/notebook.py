@@ -137,7 +137,7 @@ def _rows(train: Train) -> list[tuple[str, str, str, str]]:
 def _value(train: Train, expr: object) -> str:
     if expr is None:
         return "–"
-    bound = train.bind(expr)  # type: ignore[arg-type]
+    bound = train.bind(expr)
     return str(expr) if bound == expr else f"{expr} = {bound}"
 
 

@@ -12,6 +12,7 @@ mate's involute starts, the tips' further reach dotted), and the pitch point (se
 from __future__ import annotations
 
 import math
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +34,7 @@ def _save(fig: Any, folder: Path, stem: str, formats: tuple[str, ...]) -> list[P
     written = []
     for fmt in formats:
         path = folder / f"{stem}.{fmt}"
-        write_with(path, lambda p, fmt=fmt: fig.savefig(p, format=fmt, dpi=150, bbox_inches="tight"))
+        write_with(path, partial(fig.savefig, format=fmt, dpi=150, bbox_inches="tight"))
         written.append(path)
     return written
 

@@ -67,7 +67,7 @@ def latex_names(symbols: SymbolNames, expr: sympy.Basic | None = None) -> dict[s
     for symbol, (base, sub) in symbols.items():
         sub_tex = sub.replace("\\", "").replace("_", r"\_").replace("{", "").replace("}", "")
         by_name[symbol.name] = f"{_LATEX_BASE.get(base, base)}_{{\\mathrm{{{sub_tex}}}}}"
-    keys = symbols if expr is None else getattr(expr, "free_symbols", set())
+    keys: Iterable[object] = symbols if expr is None else getattr(expr, "free_symbols", set())
     return {s: by_name[s.name] for s in keys if isinstance(s, sympy.Symbol) and s.name in by_name}
 
 
@@ -121,7 +121,7 @@ class _Presentation(MathMLPresentationPrinter):
         super().__init__()
         self._gear_names = dict(names)
 
-    def _split_super_sub(self, name: str):  # type: ignore[override]
+    def _split_super_sub(self, name: str):
         if name in self._gear_names:
             base, sub = self._gear_names[name]
             return base, [], [sub]

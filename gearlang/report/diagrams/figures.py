@@ -132,8 +132,8 @@ def ratio_ladder_figure(plt: Any, train: str, ladder: RatioLadder) -> Any:
                     textcoords="offset points", ha="left" if r.i > 0 else "right",
                     va="center", fontsize=8)
     for k, step in enumerate(ladder.steps):
-        y = (ys[k] + ys[k + 1]) / 2
-        ax.annotate(f"step {_num(step)}", (0, y), xytext=(-6, 0), textcoords="offset points",
+        mid = (ys[k] + ys[k + 1]) / 2
+        ax.annotate(f"step {_num(step)}", (0, mid), xytext=(-6, 0), textcoords="offset points",
                     ha="right", va="center", fontsize=7, color="0.35")
     ax.set_yticks(ys, [r.state for r in rungs])
     ax.axvline(0, color="0.3", linewidth=0.8)
@@ -181,10 +181,10 @@ def train_graph_figure(plt: Any, train: Any) -> Any:
         x, y = pos[name]
         ax.annotate(label, (x, y), ha="center", va="center", fontsize=8, zorder=3,
                     bbox={"boxstyle": "round,pad=0.3", "fc": "#f4f4ee", "ec": "0.3"})
-    xs = [p[0] for p in pos.values()]
-    ys = [p[1] for p in pos.values()]
-    ax.set_xlim(min(xs) - 0.3, max(xs) + 0.3)
-    ax.set_ylim(min(ys) - 0.2, max(ys) + 0.2)
+    node_xs = [p[0] for p in pos.values()]
+    node_ys = [p[1] for p in pos.values()]
+    ax.set_xlim(min(node_xs) - 0.3, max(node_xs) + 0.3)
+    ax.set_ylim(min(node_ys) - 0.2, max(node_ys) + 0.2)
     ax.set_axis_off()
     ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, title="edges",
               title_fontsize=8)

@@ -50,7 +50,7 @@ def pair_name(item: Any) -> str:
 
 def rows_of(item: Any) -> list[tuple[Cell, ...]]:
     """The (symbol, description, exact, float, unit) rows a geometry result offers."""
-    rows = []
+    rows: list[tuple[Cell, ...]] = []
     for row in item.rows():
         cells = list(row)[:5] + [None] * (5 - len(list(row)[:5]))
         symbol, description, exact, approx, unit = cells

@@ -6,7 +6,7 @@ The figures come from `gearlang.analysis.geometry.inspection` (ISO 21771 / DIN 3
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any, overload
 
 import sympy
 
@@ -14,6 +14,9 @@ from gearlang.analysis.geometry.inspection import DataSheet, train_datasheets
 from gearlang.analysis.result import AnalysisResult, TrainAnalysis
 from gearlang.report.derivation import Derivation, Section
 from gearlang.report.names import Name
+
+if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
+    from sympy import Expr
 
 _LENGTH = {"mm": sympy.Integer(1000), "in": sympy.Rational(5000, 127)}
 _DIGITS = {"mm": 4, "in": 5, "1/in": 4}
@@ -24,7 +27,12 @@ def sheets(ta: TrainAnalysis) -> list[DataSheet]:
     return train_datasheets(ta.train, ta.pairs, ta.exact)
 
 
-def _length(value: Any, unit: str) -> float | None:
+@overload
+def _length(value: None, unit: str) -> None: ...
+@overload
+def _length(value: Expr, unit: str) -> float: ...
+
+def _length(value: Expr | None, unit: str) -> float | None:
     return None if value is None else float(sympy.N(value * _LENGTH[unit], 30))
 
 

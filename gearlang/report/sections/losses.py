@@ -72,7 +72,7 @@ def efficiency_section(ta: TrainAnalysis) -> Section:
     return section
 
 
-def _unit(results: list, unit: str, per_unit: str) -> str:  # type: ignore[type-arg]
+def _unit(results: list, unit: str, per_unit: str) -> str:
     """A column's unit: `unit` with a full drive, `per_unit` without one, both when mixed."""
     if all(r.per_unit for r in results):
         return per_unit
