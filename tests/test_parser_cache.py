@@ -87,3 +87,17 @@ def test_syntax_diagnostics_are_the_same_from_cached_tables(bad: str, tmp_path: 
     assert codes() == built      # loads them
     gp.parser.cache_clear()
     gp._example_states.cache_clear()
+
+
+def test_tables_naming_a_module_that_is_not_there_are_built_again(tmp_path: Path) -> None:
+    """A cache file whose pickle names a missing module (damaged, or left by another
+    install) is rebuilt like any damaged one, never an internal error."""
+    import pickle
+
+    target = gp.cache_file(GRAMMAR, tmp_path)
+    target.write_bytes(b"cgearlang_no_such_module\nMissing\n.")   # GLOBAL of a missing module, STOP
+    with pytest.raises(ImportError):
+        pickle.loads(target.read_bytes())
+    built = gp.build_parser(GRAMMAR, tmp_path)
+    assert built.parse("train t { ground frame }")
+    assert isinstance(pickle.loads(target.read_bytes()), dict)   # rewritten whole

@@ -91,7 +91,7 @@ def build_parser(text: str, folder: Path | None) -> Lark:
             return Lark.load(f)
     except FileNotFoundError:
         pass
-    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, KeyError, TypeError,
+    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, KeyError, TypeError,
             ValueError):   # unreadable or damaged tables: build them again, below
         pass
     built = _build(text)
