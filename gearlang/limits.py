@@ -12,7 +12,7 @@ import dataclasses
 import math
 from contextvars import ContextVar
 from dataclasses import dataclass
-from typing import Iterator
+from typing import Any, Iterator
 
 
 @dataclass(frozen=True, slots=True)
@@ -64,7 +64,7 @@ def with_overrides(overrides: list[str], base: Limits | None = None) -> Limits:
     """Limits from `NAME=VALUE` strings (the CLI's --limit); ValueError says what is wrong."""
     limits = base or current()
     fields = {f.name: f.type for f in dataclasses.fields(Limits)}
-    changes: dict[str, int | float] = {}
+    changes: dict[str, Any] = {}   # each an int or a float, as its field (Any: replace() checks per name)
     for item in overrides:
         name, sep, raw = item.partition("=")
         name = name.strip().replace("-", "_")

@@ -176,7 +176,7 @@ class InstanceDiagnostics:
     through (`set front = ...`), so an error inside a stdlib component points at the call."""
 
     def __init__(self, bag: "Diagnostics | InstanceDiagnostics", origin: tuple[Span, ...]):
-        self.bag = bag.bag if isinstance(bag, InstanceDiagnostics) else bag
+        self.bag: Diagnostics = bag.bag if isinstance(bag, InstanceDiagnostics) else bag
         self.origin = origin
 
     def add(self, diagnostic: Diagnostic) -> Diagnostic:
