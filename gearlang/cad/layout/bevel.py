@@ -130,9 +130,10 @@ def contact_angles(pa, pb) -> tuple[float, float]:
     out = []
     for p, q in ((pa, pb), (pb, pa)):
         x, y, z = local_axes(p.orient)
-        a = tuple(-c for c in local_axes(q.orient)[2])
+        qx, qy, qz = local_axes(q.orient)[2]
+        a = (-qx, -qy, -qz)
         along = _dot(a, z)
-        d = tuple(a[i] - along * z[i] for i in range(3))
+        d = (a[0] - along * z[0], a[1] - along * z[1], a[2] - along * z[2])
         out.append(math.atan2(_dot(d, y), _dot(d, x)))
     return out[0], out[1]
 

@@ -14,7 +14,7 @@ import sympy
 from gearlang.cad.layout.noncircular import noncircular_diagnostics
 from gearlang.cad.spec import MM, GearSpec
 from gearlang.diagnostics import Diagnostic, Label, error
-from gearlang.model import Gear, GearKind, Hand, MeshKind, Train
+from gearlang.model import Gear, GearKind, Hand, Mesh, MeshKind, Train
 
 SUPPORTED_MESHES = (MeshKind.EXTERNAL, MeshKind.INTERNAL, MeshKind.RACK, MeshKind.BEVEL, MeshKind.WORM)
 
@@ -88,15 +88,15 @@ def _bevel_trains(train: Train) -> list[Diagnostic]:
     """A bevel gear in several bevel meshes (a differential's pinion) has one pitch cone:
     tan(delta) = sin(Sigma) / (z_mate / z + cos(Sigma)) must agree in all of them (unequal
     side gears at 90 deg would need two cones on one pinion), else it cannot be built."""
-    cones: dict[str, list[tuple[float, object]]] = {}
+    cones: dict[str, list[tuple[float, Mesh]]] = {}
     for mesh in train.meshes:
         if mesh.kind is not MeshKind.BEVEL:
             continue
-        teeth = [_number(train.gears[n].teeth, train) for n in (mesh.a, mesh.b)]
+        za, zb = (_number(train.gears[n].teeth, train) for n in (mesh.a, mesh.b))
         sigma = _number(mesh.shaft_angle, train) if mesh.shaft_angle is not None else math.pi / 2
-        if None in teeth or sigma is None:
+        if za is None or zb is None or sigma is None:
             continue
-        for own, mate, name in ((teeth[0], teeth[1], mesh.a), (teeth[1], teeth[0], mesh.b)):
+        for own, mate, name in ((za, zb, mesh.a), (zb, za, mesh.b)):
             cones.setdefault(name, []).append((math.atan2(math.sin(sigma), mate / own + math.cos(sigma)), mesh))
     out: list[Diagnostic] = []
     for name, found in cones.items():

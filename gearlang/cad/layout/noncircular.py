@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from functools import partial
+from typing import TYPE_CHECKING
 
 import numpy as np
 import sympy
@@ -25,6 +26,9 @@ from gearlang.cad.profiles.noncircular import (NoncircularGear, NoncircularPair,
 from gearlang.cad.spec import MM, GearSpec
 from gearlang.diagnostics import Diagnostic, Label, error, warning
 from gearlang.model import BodyKind, Mesh, MeshKind, Train
+
+if TYPE_CHECKING:
+    from gearlang.cad.layout.placement import Layout
 
 SAMPLES = 128            # samples of g over one input turn (the interpolant's data)
 FIT_LIMIT = 1e-9         # the interpolant's largest error between samples, relative to g
@@ -137,6 +141,7 @@ def plan(train: Train, mesh: Mesh) -> tuple[NoncircularPair | None, list[Diagnos
 def _whole_teeth(train: Train, mesh: Mesh, pair: NoncircularPair) -> tuple[NoncircularPair | None, list[Diagnostic]]:
     """The tooth counts (given, else the nearest whole ones) and the module that gives them;
     refused when they disagree or the module moves too far, or a curve is concave."""
+    assert mesh.transmission is not None  # noncircular_meshes: only meshes with a g(v)
     k = pair.turns
     length = perimeter(pair, "b")
     ga, gb = train.gears[mesh.a], train.gears[mesh.b]
@@ -222,7 +227,7 @@ def equivalent_spec(gear: NoncircularGear) -> GearSpec:
                     face_width=p.face_width)
 
 
-def place_noncircular(layout: object) -> None:
+def place_noncircular(layout: Layout) -> None:
     """Phases and pose hooks: both pitch curves meet on the line of centres at v = 0 (a on
     its +x, b on its -x in their own frames), so each gear's phase is that line's angle;
     each body turns by `noncircular.turn_of` (a by the input angle, b by -v_o of it)."""
@@ -237,14 +242,14 @@ def place_noncircular(layout: object) -> None:
             p.turn = partial(turn_of, layout.noncircular[gear], driver=driver(layout, gear))
 
 
-def driver(layout: object, gear: str) -> str:
+def driver(layout: Layout, gear: str) -> str:
     """Which gear of `gear`'s pair the input angle turns: "b" when the analysis' input is
     the output gear's body, else "a" (the pair's first gear)."""
     mesh = next(m for m in noncircular_meshes(layout.train) if gear in (m.a, m.b))
     return "b" if choose_input(layout.train)[0] == layout.train.gears[mesh.b].body else "a"
 
 
-def noncircular_figures(gears: dict[str, NoncircularGear], pairs: list) -> list:
+def noncircular_figures(gears: dict[str, NoncircularGear], pairs: list[PairFigures]) -> list[PairFigures]:
     """The pair figures with those of noncircular meshes replaced: the given centre
     distance, the pitch radii at v = 0, no backlash."""
     out = []
@@ -260,7 +265,7 @@ def noncircular_figures(gears: dict[str, NoncircularGear], pairs: list) -> list:
     return out
 
 
-def noncircular_ratios(layout: object) -> dict[str, float]:
+def noncircular_ratios(layout: Layout) -> dict[str, float]:
     """Mean speed ratios to the input (a: 1, b: -k; 1/-k the other way round when b
     drives): the pose itself follows `turn_of`."""
     out: dict[str, float] = {}

@@ -55,7 +55,8 @@ def analysis_pair_figures(train: Train, analysis: object, specs: dict[str, GearS
     for mesh in train.meshes:
         std = fallback[(mesh.a, mesh.b)]
         pair = by_name.get(mesh.name)
-        if pair is None or pair.value("center_distance") is None or mesh.kind is MeshKind.RACK:
+        center = pair.value("center_distance") if pair is not None else None
+        if pair is None or center is None or mesh.kind is MeshKind.RACK:
             out.append(std)
             continue
         ra = pair.value("operating_pitch_radius_a") or std.pitch_radius_a / MM
@@ -66,7 +67,7 @@ def analysis_pair_figures(train: Train, analysis: object, specs: dict[str, GearS
         # a centre distance above the pair's zero-backlash one opens backlash of its own
         # (Eq. 1.13; Fergusson's shifted meshes at the arm's common centre distance)
         opened = (pair.value("backlash_circumferential") or 0.0) * MM
-        out.append(PairFigures(mesh.a, mesh.b, mesh.kind, pair.value("center_distance") * MM,
+        out.append(PairFigures(mesh.a, mesh.b, mesh.kind, center * MM,
                                ra * MM, rb * MM, std.backlash, "analysis", opened,
                                pair.value("tip_shortening") or 0.0))
     return out

@@ -41,6 +41,7 @@ def place_planets(layout: Layout, pa: Placement, pb: Placement, carrier_body: st
 
 def place_central(layout: Layout, pa: Placement, pb: Placement) -> None:
     """A central gear `pb` meshing planet `pa`: coaxial with the planet's carrier."""
+    assert pa.carrier is not None  # axes._place_mate calls this only for a planet on its carrier
     carrier = layout.bodies[pa.carrier]
     pb.x, pb.y, pb.placed = carrier.x, carrier.y, True
 
@@ -62,6 +63,7 @@ def place_planet_mate(layout: Layout, pa: Placement, pb: Placement, pair: PairFi
     """Put every copy of planet body `pb` on `pa`'s carrier, at the triangle angle from the
     copy of `pa` with the same index (copies spread at 2 pi k / n round the carrier)."""
     copies_a, copies_b = copies(layout, pa.body), copies(layout, pb.body)
+    assert pa.carrier is not None  # axes._place_mate calls this only for a planet on its carrier
     carrier = layout.bodies[pa.carrier]
     r1, a = pa.orbit_radius, pair.center_distance
     r2 = orbit_radius(layout, pb.body, carrier.body)

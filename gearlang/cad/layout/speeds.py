@@ -62,7 +62,7 @@ def ratios_from_analysis(train: Train, analysis: object, state: str | None = Non
     w = speed_symbol(inp)   # `w_diff__carrier` for a component's `diff.carrier`
     out: dict[str, float] = {}
     for body, expr in speeds.items():
-        value = analysis.exact(expr) if hasattr(analysis, "exact") else expr  # type: ignore[attr-defined]
+        value = analysis.exact(expr) if hasattr(analysis, "exact") else expr
         value = as_expr(value)
         symbols = [s for s in value.free_symbols if str(s).startswith("w_")]
         value = value.subs({s: (1 if s.name == w.name else 0) for s in symbols})
@@ -98,6 +98,7 @@ def willis_ratios(train: Train) -> dict[str, float]:
             rows.append(row)
             rhs.append(0.0)
             continue
+        assert ga.teeth is not None and gb.teeth is not None  # only noncircular gears lack teeth (noncircular_ratios)
         za, zb = float(train.bind(ga.teeth)), float(train.bind(gb.teeth))
         sign = 1.0 if mesh.kind is MeshKind.INTERNAL else -1.0
         row[index[ba]] += za

@@ -85,7 +85,9 @@ def worm_layout(train: Train, specs: dict[str, GearSpec]) -> dict[str, WormPair]
     by worm name. Only unshifted wheels reach here (gearlang.cad.layout.mapping)."""
     out: dict[str, WormPair] = {}
     for worm, wheel in worm_meshes(train):
-        q = float(train.bind(train.gears[worm].diameter_factor))
+        factor = train.gears[worm].diameter_factor
+        assert factor is not None  # a worm without one is an error (missing-worm-size): no CAD
+        q = float(train.bind(factor))
         given_w, given_g = specs[worm], specs[wheel]
         module_x = given_w.module
         gamma = math.atan(given_w.teeth / q)
