@@ -151,7 +151,7 @@ def noncircular_angles(layout: Layout, pair: PairFigures) -> list[float]:
 
 def check_meshes(layout: Layout, steps: int = 3, progress=None) -> list[PairReport]:
     """Every gear pair in mesh at `steps` input angles across one pitch of the input."""
-    reports = []
+    reports: list[PairReport] = []
     pitch = input_pitch(layout)
     flexible = {(m.a, m.b) for m in layout.train.meshes if m.carrier is not None}
     for pair in layout.pairs:

@@ -15,6 +15,7 @@ No OCP import here.
 from __future__ import annotations
 
 import math
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass
 
 import numpy as np
@@ -210,7 +211,8 @@ def profile_problems(specs: dict[str, GearSpec]) -> tuple[dict[str, SpaceShape],
     return shapes, problems
 
 
-def mesh_overlaps(layout: Layout, shapes: dict[str, SpaceShape], skip: set = frozenset()) -> list[MeshOverlap]:
+def mesh_overlaps(layout: Layout, shapes: dict[str, SpaceShape],
+                  skip: AbstractSet[tuple[str, str]] = frozenset()) -> list[MeshOverlap]:
     """Every parallel-axis pair of `layout` posed at POSES input angles across one input
     pitch; a positive depth beyond DEPTH_LIMIT m is an interference."""
     out: list[MeshOverlap] = []

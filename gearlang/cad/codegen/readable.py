@@ -83,8 +83,9 @@ def _nested(key: str, fields: list[str]) -> list[str]:
     return _wrapped(f"        {key}=dict(", fields, indent=12)
 
 
-def _pair(point: object) -> str:
-    x, y = point  # type: ignore[misc]
+def _pair(point: np.ndarray) -> str:
+    """One (x, y) row of a piece's points."""
+    x, y = point
     return f"({_number(x)}, {_number(y)})"
 
 

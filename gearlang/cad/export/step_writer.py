@@ -65,7 +65,7 @@ class _StepEntities:
         self.lines: list[str] = []
         self.shared: dict[str, int] = {}
         self.points: dict[tuple[float, float, float], int] = {}
-        self.knot_texts: dict[tuple, str] = {}
+        self.knot_texts: dict[tuple[tuple[int, ...], tuple[float, ...]], tuple[str, str]] = {}
 
     def add(self, text: str) -> int:
         self.lines.append(text)

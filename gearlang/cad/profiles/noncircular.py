@@ -129,7 +129,7 @@ def g_of(pair: NoncircularPair, v: np.ndarray, derivative: int = 0) -> np.ndarra
     return fourier_eval(pair.g, v, derivative)
 
 
-def output_angle(pair: NoncircularPair, v: np.ndarray | float) -> np.ndarray | float:
+def output_angle(pair: NoncircularPair, v: np.ndarray | float) -> np.ndarray:
     """v_o(v) = integral_0^v g (Eq. 1.1), positive: the output turns by -v_o (external)."""
     return fourier_eval(pair.g, np.asarray(v, dtype=float), -1)
 

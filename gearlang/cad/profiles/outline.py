@@ -11,12 +11,13 @@ are what every edge, swept surface and STEP entity pays for.
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import numpy as np
 
 from gearlang.cad.profiles.bspline import (BSpline, arc_length_inverse, concatenate, fewest_nodes,
                                   interpolate, reversed_curve, rotation)
-from gearlang.cad.profiles.involute import HalfProfile, Piece, half_profile, mirror
+from gearlang.cad.profiles.involute import HalfProfile, half_profile, mirror
 from gearlang.cad.spec import GearSpec
 
 
@@ -25,7 +26,18 @@ Segment = tuple  # ("spline", BSpline) or ("arc", radius, a0, a1): counter-clock
 FIT_TOLERANCE = 1e-8   # refit pieces within this fraction of their chord (2e-8 m on a flank)
 
 
-def fitted(piece: Piece) -> BSpline:
+class Sampled(Protocol):
+    """What `fitted` reads of a piece: an involute `Piece` or a noncircular `OutlinePiece`."""
+
+    @property
+    def kind(self) -> str: ...
+    @property
+    def params(self) -> np.ndarray: ...
+    @property
+    def points(self) -> np.ndarray: ...
+
+
+def fitted(piece: Sampled) -> BSpline:
     """The piece as a B-spline with few poles: the interpolant of its exact points, refit
     (flank by roll angle, fillet by arc length) at the fewest nodes within tolerance."""
     from scipy.interpolate import BSpline as _SciPy

@@ -220,8 +220,8 @@ def deformed_outline(spec: GearSpec, wave: Wave, relative: float,
                     raise ValueError(f"a deformed flexspline piece needs more than {WAVE_NODES} nodes")
                 counts[j] = len(fit.poles)
             curves.append(fit)
-    for previous, curve in zip([curves[-1]] + curves[:-1], curves):
-        curve.poles[0] = previous.poles[-1]   # the same end point, bit for bit
+    for previous, spline in zip([curves[-1]] + curves[:-1], curves):
+        spline.poles[0] = previous.poles[-1]   # the same end point, bit for bit
     return curves
 
 

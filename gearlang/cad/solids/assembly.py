@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, NamedTuple
+from typing import Callable, Hashable, NamedTuple
 
 from OCP.TopoDS import TopoDS_Shape
 
@@ -46,7 +46,7 @@ class SolidCache:
     """One built solid per distinct spec; `progress` is told each new build."""
 
     def __init__(self, progress: Callable[[str], None] | None = None):
-        self.solids: dict[GearSpec, TopoDS_Shape] = {}
+        self.solids: dict[Hashable, TopoDS_Shape] = {}   # a GearSpec, or a tuple tagged with the kind
         self.progress = progress
 
     def gear(self, spec: GearSpec, label: str) -> TopoDS_Shape:
@@ -91,12 +91,13 @@ def is_wave_body(layout: Layout, p: Placement) -> bool:
 def wave_body(layout: Layout, p: Placement, pose: dict, cache: SolidCache) -> TopoDS_Shape:
     """The flexspline deformed at `pose`, or the wave generator's plug, placed."""
     strain = _strain_of(layout, p)
+    assert strain is not None  # build_parts calls this only when is_wave_body(layout, p)
     x, y, turn = pose[p.name]
     spec = layout.specs[strain.flex]
     flex = next(q for q in layout.bodies.values() if strain.flex in q.gears)
     z = flex.z[strain.flex]
     if p.name == strain.generator:
-        key = ("plug", strain.wave, spec.face_width)
+        key: Hashable = ("plug", strain.wave, spec.face_width)
         if key not in cache.solids:
             cache.solids[key] = wave_generator_solid(strain.wave, spec.face_width)
         return placed(cache.solids[key], x, y, z, turn)

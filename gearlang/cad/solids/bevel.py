@@ -19,7 +19,7 @@ import numpy as np
 from OCP.BRepOffsetAPI import BRepOffsetAPI_ThruSections
 from OCP.gp import gp_Pnt, gp_Trsf
 from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
-from OCP.TopoDS import TopoDS, TopoDS_Shape
+from OCP.TopoDS import TopoDS, TopoDS_Edge, TopoDS_Shape
 
 from gearlang.cad.profiles.outline import space_segments
 from gearlang.cad.profiles.involute import HalfProfile, Piece, half_profile
@@ -63,7 +63,7 @@ def bevel_solid(spec: GearSpec, delta: float) -> TopoDS_Shape:
     start, end = base[0][1].poles[0], base[-1][1].poles[-1]
     a_start, a_end = math.atan2(start[1], start[0]), math.atan2(end[1], end[0])
     radius = float(np.hypot(*end))
-    edges = []
+    edges: list[TopoDS_Edge] = []
     for k in range(z):
         angle = pitch / 2 + k * pitch
         edges.extend(segment_edge(rotate_segment(seg, angle)) for seg in base)

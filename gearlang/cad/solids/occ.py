@@ -242,7 +242,8 @@ def _outline(sweep: _Sweep, pitch: list, count: int, hole: bool) -> list[list[To
     joints = [_start(seg) for seg in pitch]
     verts, sections = [], []
     for z, a in sweep.levels:
-        verts.append([[sweep.vertex(*(rotation(a + k * 2 * math.pi / count) @ p), z) for p in joints]
+        verts.append([[sweep.vertex(q[0], q[1], z)
+                       for q in (rotation(a + k * 2 * math.pi / count) @ p for p in joints)]
                       for k in range(count)])
         sections.append(_section(sweep, pitch, count, verts[-1], z, a))
     for layer in range(len(sweep.turns)):
