@@ -96,7 +96,7 @@ def used_symbols(train: Train) -> set[sympy.Symbol]:
 
     def add(value: Any) -> None:
         if isinstance(value, sympy.Basic):
-            found.update(train.bind(value).free_symbols)  # type: ignore[union-attr]
+            found.update(train.bind(value).free_symbols)
         elif isinstance(value, Measure):
             for _, option in value.options:
                 add(option)

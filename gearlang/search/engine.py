@@ -268,7 +268,7 @@ def _sweep(problem: Problem, start: int, stop: int) -> np.ndarray:
         return np.zeros(0, dtype=np.int64)
     index = np.zeros(alive, dtype=np.int64)
     for a, d, f, stride in zip(axes, digits, floats, space.strides()):
-        index += (d if d is not None else np.rint(f).astype(np.int64) - int(a.domain.low)) * stride
+        index += (d if d is not None else np.rint(f).astype(np.int64) - int(a.low)) * stride
     return np.sort(index)
 
 

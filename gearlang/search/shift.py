@@ -106,7 +106,7 @@ def combinations_text(found: ShiftCombinations) -> str:
     lines = [f"train `{found.train}`: {len(found.rows)} of {found.tried} combinations of "
              f"{', '.join(found.elements)} leave mobility 1"
              + (f"; g = w_{found.output} / w_{found.input}" if found.input and found.output else "")]
-    rows = [("engaged", "g", "i", "state", "note")]
+    rows: list[tuple[str, ...]] = [("engaged", "g", "i", "state", "note")]
     for c in found.rows:
         g = c.ratio
         rows.append((", ".join(c.engaged) or "(none)",

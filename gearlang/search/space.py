@@ -36,15 +36,27 @@ class Axis:
     domain: Domain
     exact: tuple[Fraction, ...] | None    # None for a range (low + digit)
 
+    @property
+    def low(self) -> int:
+        """A range's first value (an axis without `exact` is a range, whose ends are set)."""
+        assert self.domain.low is not None  # semantics.domains: a "range" has both ends
+        return self.domain.low
+
+    @property
+    def high(self) -> int:
+        """A range's last value."""
+        assert self.domain.high is not None  # semantics.domains: a "range" has both ends
+        return self.domain.high
+
     @cached_property
     def size(self) -> int:
         if self.exact is None:
-            return max(0, int(self.domain.high) - int(self.domain.low) + 1)  # type: ignore[arg-type]
+            return max(0, int(self.high) - int(self.low) + 1)
         return len(self.exact)
 
     def value(self, digit: int) -> Fraction:
         if self.exact is None:
-            return Fraction(int(self.domain.low) + digit)  # type: ignore[arg-type]
+            return Fraction(int(self.low) + digit)
         return self.exact[digit]
 
     def sympy_value(self, digit: int) -> sympy.Expr:
@@ -53,7 +65,7 @@ class Axis:
 
     def floats(self, digits: np.ndarray) -> np.ndarray:
         if self.exact is None:
-            return (digits + int(self.domain.low)).astype(float)  # type: ignore[arg-type]
+            return (digits + int(self.low)).astype(float)
         table = np.array([float(v) for v in self.exact])
         return table[digits]
 
