@@ -39,7 +39,7 @@ SUFFIXES = {".txt": "text", ".md": "md", ".tex": "latex", ".html": "html", ".htm
 EXAMPLE_SUFFIX = {"text": ".txt", "md": ".md", "latex": ".tex", "html": ".html", "json": ".json"}
 
 
-def analyze_path(path: str, include_paths: list[Path], train: str | None = None) -> object:
+def analyze_path(path: str, include_paths: list[Path], train: str | None = None) -> AnalysisResult:
     """The analysis of one file, or of its train `train` alone
     (`gearlang.analysis.api.analyze`); tests replace it."""
     from gearlang.analysis.api import analyze_compilation
@@ -47,7 +47,7 @@ def analyze_path(path: str, include_paths: list[Path], train: str | None = None)
     return analyze_compilation(compile_input(path, include_paths), train)   # its files: LOADED
 
 
-def _analyze(args: argparse.Namespace, name: str) -> tuple[object | None, list[Diagnostic]]:
+def _analyze(args: argparse.Namespace, name: str) -> tuple[AnalysisResult | None, list[Diagnostic]]:
     """Run the analysis; user mistakes (a missing or unreadable file too, reported by the
     front end) come back as diagnostics, never raised."""
     try:

@@ -27,6 +27,11 @@ CAD_SUFFIXES = (".step", ".stp", ".stl", ".gltf", ".glb", ".dxf", ".svg")
 build123d, so a wrong one is said at once)."""
 
 if TYPE_CHECKING:  # gearlang.model loads sympy: not before the progress display is up
+    from types import TracebackType
+
+    from rich.progress import Progress as RichProgress, TaskID
+
+    from gearlang.cad.solids.assembly import SolidCache
     from gearlang.model import Model, Train
 
 
@@ -95,8 +100,8 @@ class Progress:
 
     def __init__(self, enabled: bool, total: int = 0):
         self.enabled = enabled
-        self._progress = None
-        self._task = None
+        self._progress: RichProgress | None = None
+        self._task: TaskID | None = None
         self.done = 0
         self.total = total
 
@@ -131,15 +136,14 @@ class Progress:
             self("", upto - self.done)
 
     def _show(self, message: str | None = None) -> None:
-        if self._progress is not None:
-            fields = {"completed": self.done, "total": self.total or None}
-            if message:
-                fields["description"] = message
-            self._progress.update(self._task, **fields)
+        if self._progress is not None and self._task is not None:   # both set by __enter__
+            self._progress.update(self._task, completed=self.done, total=self.total or None,
+                                  description=message or None)   # None: the description stays
 
-    def __exit__(self, *exc: object) -> None:
+    def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
+                 trace: TracebackType | None) -> None:
         if self._progress is not None:
-            self._progress.__exit__(*exc)
+            self._progress.__exit__(kind, value, trace)
 
 
 STAGES = ("compiling", "checking for CAD", "loading build123d", "laying out")
@@ -167,18 +171,16 @@ def _mesh_units(layout, steps: int = 3) -> int:
     return units
 
 
-class _CountingCache:
-    """Wraps SolidCache so every gear instance (a cache hit too) advances the progress."""
+def _counting_cache(progress: Callable[[str], None]) -> SolidCache:
+    """A SolidCache whose every gear instance (a cache hit too) advances the progress."""
+    from gearlang.cad.solids.assembly import SolidCache
 
-    def __new__(cls, progress):
-        from gearlang.cad.solids.assembly import SolidCache
-
-        class Counting(SolidCache):
-            def gear(self, spec, label):  # type: ignore[override]
-                shape = super().gear(spec, label)
-                progress(f"built `{label}`")
-                return shape
-        return Counting()
+    class Counting(SolidCache):
+        def gear(self, spec, label):
+            shape = super().gear(spec, label)
+            progress(f"built `{label}`")
+            return shape
+    return Counting()
 
 
 def run_cad(args: argparse.Namespace) -> int:
@@ -208,6 +210,7 @@ def run_cad(args: argparse.Namespace) -> int:
         model, train, status = _load(args, shown)
         if train is None:
             return _refusal(args, status)
+        assert model is not None  # _load: a train comes with its model
         refused = clash(args.output, LOADED, "out.step") if args.output else None
         if refused is not None:   # a file the spec imports
             _render([refused], args)
@@ -237,7 +240,7 @@ def run_cad(args: argparse.Namespace) -> int:
         progress = deadline(shown)
         building = time.perf_counter()
         try:
-            parts = build_parts(layout, angle, _CountingCache(progress))
+            parts = build_parts(layout, angle, _counting_cache(progress))
             shown.finish(len(STAGES) + solids)
             built = stages["building"] = time.perf_counter() - building
             summary: dict[str, object] = {"train": train.name, "at_deg": math.degrees(angle),
@@ -330,16 +333,17 @@ def _check(layout, parts, summary: dict, progress) -> bool:
                        "overlap_mm3": f.overlap_volume, "overlap_relative": f.relative_overlap,
                        "min_distance_mm": f.min_distance,
                        "expected_distance_mm": report.expected_distance, "ok": report.ok})
-    phases = [{"planet": name, "phase_error_pitches": err} for name, err in assembly_condition(layout)]
-    for p in phases:
-        ok &= abs(p["phase_error_pitches"]) < 1e-6
+    conditions = assembly_condition(layout)
+    phases = [{"planet": name, "phase_error_pitches": err} for name, err in conditions]
+    for _, err in conditions:
+        ok &= abs(err) < 1e-6
     summary["check"] = {"ok": ok, "solids": solids, "meshes": meshes, "assembly": phases}
     return ok
 
 
 def _print_summary(summary: dict, layout) -> None:
     stages = ", ".join(f"{name} {seconds:.1f} s" for name, seconds in summary["stage_seconds"].items())
-    count = len(summary["bodies"])   # type: ignore[arg-type]
+    count = len(summary["bodies"])
     print(f"train `{summary['train']}` at {summary['at_deg']:g} deg: "
           f"{count} bod{'y' if count == 1 else 'ies'} built; {summary['total_seconds']:.1f} s in all ({stages})")
     for note in layout.notes:
@@ -388,6 +392,7 @@ def run_codegen(args: argparse.Namespace) -> int:
     model, train, status = _load(args)
     if train is None:
         return status
+    assert model is not None  # _load: a train comes with its model
     from gearlang.cad.codegen import write_script
     layout = _refused_or_prepared(args, model, train)
     if layout is None:

@@ -126,6 +126,7 @@ def compile_input(name: str, paths: list[Path]):
     if name == STDIN:
         text, problem = stdin_source()
         if text is None:
+            assert problem is not None  # stdin_source: no text comes with its problem
             diagnostics.add(problem)
             return Compilation(None, diagnostics)
         loaded = loader.load_text(text, STDIN_NAME, Path.cwd())

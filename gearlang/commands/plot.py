@@ -108,9 +108,9 @@ def run(args: argparse.Namespace) -> int:
     analysed = analyze_model(compilation.model, trains, report=bool(diagrams))
     # what `gearlang check` refuses is said, and the exit is 1; the figures are still drawn
     # (a self-crossing centrode is easier to mend when one sees it)
-    refused = [d for d in analysed.diagnostics if d.severity.value == "error"]
-    if refused:
-        sys.stderr.write(render_all(refused, colour))
+    errors = [d for d in analysed.diagnostics if d.severity.value == "error"]
+    if errors:
+        sys.stderr.write(render_all(errors, colour))
 
     def draw(into: Path) -> list[Path]:
         out: list[Path] = []
@@ -140,7 +140,7 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(f"gearlang: nothing to plot (no {' or '.join(sorted(kinds))} figure applies"
                          " to this file)\n" if kinds != {"pairs"} else
                          "gearlang: nothing to plot (no circular or noncircular pairs with geometry)\n")
-    return EXIT_ERRORS if refused else EXIT_OK
+    return EXIT_ERRORS if errors else EXIT_OK
 
 
 def _cannot_write(message: str, colour: bool) -> int:
