@@ -1,6 +1,6 @@
-"""The type hints are true (pyproject.toml's [tool.mypy]) in the rooms kept clean: mypy on
-exactly those files, every error listed when one appears. Other rooms are followed where
-imported, silently: their errors are theirs to fix. Skips without mypy (`.[test]` has it)."""
+"""The type hints are true (pyproject.toml's [tool.mypy]) in the whole package: mypy on
+every module of `gearlang`, every error listed when one appears, and every `type: ignore`
+still needed. Skips without mypy (`.[test]` has it)."""
 
 from __future__ import annotations
 
@@ -13,17 +13,13 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
-CLEAN = (
-    "gearlang/exact.py", "gearlang/units.py",
-    "gearlang/syntax", "gearlang/model", "gearlang/semantics",
-    "gearlang/analysis", "gearlang/session", "gearlang/report",
-)
-"""The rooms mypy passes; add one here when it is made clean."""
+CLEAN = ("gearlang",)
+"""What mypy passes: the whole package (every room since type-check-3)."""
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("test_types")   # one mypy run, 15-35 s of one core
-def test_the_clean_rooms_have_no_type_errors(tmp_path: Path) -> None:
+@pytest.mark.xdist_group("test_types")   # one mypy run of the package, 20-45 s of one core
+def test_the_package_has_no_type_errors(tmp_path: Path) -> None:
     pytest.importorskip("mypy")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     run = subprocess.run(
