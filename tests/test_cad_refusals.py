@@ -331,3 +331,15 @@ def test_a_ring_whose_tips_the_cad_raises_says_so() -> None:
     raised = layout.specs["annulus"].tip_radius_min
     assert 70 < raised < 70.5
     assert f"r = {raised:.4g} mm" in note and "r_a = 70 mm" in note and "`planet`" in note
+
+
+def test_keep_goes_with_check_and_a_build_without_o_says_nothing_was_written(tmp_path, capsys):
+    """`--keep` only means something with `--check` (misuse: exit 2, before build123d loads);
+    `cad FILE` alone builds the solids and says that it wrote none."""
+    spec = tmp_path / "t.gear"
+    spec.write_text(RING_PAIR.format(centre="39.98mm"), encoding="utf-8")
+    assert cli.main(["cad", str(spec), "--keep", "-o", str(tmp_path / "t.step")]) == 2
+    assert "goes with --check" in capsys.readouterr().err and not (tmp_path / "t.step").exists()
+    assert cli.main(["cad", str(spec)]) == 0
+    out = capsys.readouterr().out
+    assert "2 bodies built" in out and "nothing written: -o out.step" in out

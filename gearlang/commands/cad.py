@@ -188,6 +188,9 @@ def run_cad(args: argparse.Namespace) -> int:
     if angle is None:
         return usage("cad", f"--at wants a finite angle like 15deg (within a million turns), "
                                 f"not {args.at!r}")
+    if getattr(args, "keep", False) and not args.check:
+        return usage("cad", "--keep writes -o when --check fails, so it goes with --check: "
+                            "gearlang cad FILE --check --keep -o out.step")
     if args.output == STDIN:
         return usage("cad", "-o - is refused: STEP, STL and glTF are written as files whose "
                             "suffix picks the format; name one, e.g. -o out.step")
@@ -366,6 +369,8 @@ def _print_summary(summary: dict, layout) -> None:
         for gear in summary.get("left_out", []):
             print(f"  note: `{gear}` has no planar outline (a bevel, worm or flexspline): "
                   "left out of it")
+    elif "output" not in summary:   # no -o: the solids were built to see that they build
+        print("nothing written: -o out.step (or .stl, .gltf, .dxf, .svg) writes the solids")
 
 
 def run_codegen(args: argparse.Namespace) -> int:
