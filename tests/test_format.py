@@ -221,12 +221,27 @@ def test_fmt_reports_a_file_it_cannot_write(tmp_path: Path, monkeypatch: pytest.
     def refuse(src: str, dst: object) -> None:
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr(fmt.os, "replace", refuse)
+    monkeypatch.setattr(fmt.atomic.os, "replace", refuse)
     assert cli.main(["fmt", "--color", "never", str(spec)]) == 1
     err = capsys.readouterr().err
     assert "error[cannot-write-file]" in err and "Permission denied" in err
     assert spec.read_text() == MESSY
     assert [p.name for p in tmp_path.iterdir()] == ["a.gear"]   # the temporary file is gone
+
+
+def test_fmt_leaves_a_read_only_file_and_writes_through_a_link(tmp_path: Path) -> None:
+    """A file its owner made read-only is refused (root could rename over it); a link to a
+    spec is followed: its target is rewritten and the link stays a link."""
+    locked, target, link = tmp_path / "ro.gear", tmp_path / "t.gear", tmp_path / "link.gear"
+    locked.write_text(MESSY)
+    locked.chmod(0o444)
+    target.write_text(MESSY)
+    link.symlink_to(target.name)
+    done = gearlang("fmt", "ro.gear", "link.gear", cwd=tmp_path)
+    assert done.returncode == 1
+    assert "cannot rewrite `ro.gear`: the file is read-only" in done.stderr
+    assert locked.read_text() == MESSY and stat.S_IMODE(locked.stat().st_mode) == 0o444
+    assert link.is_symlink() and target.read_text() == TIDY
 
 
 def test_the_layout_example_of_the_language_reference() -> None:

@@ -10,11 +10,12 @@ A file with a syntax error is left alone and reported (exit 1).
 from __future__ import annotations
 
 import argparse
-import os
+import errno
+import stat
 import sys
-import tempfile
 from pathlib import Path
 
+from gearlang import atomic
 from gearlang.commands.common import EXIT_ERRORS, EXIT_OK, spec_files, stdin_source, usage, use_colour
 from gearlang.diagnostics import Diagnostic, GearlangError, error
 
@@ -44,21 +45,13 @@ def _read(name: str) -> tuple[str | None, Diagnostic | None]:
 
 
 def write_atomically(path: Path, text: str) -> None:
-    """Replace `path` by `text` in one rename: a temporary file beside it, then os.replace.
-    A symbolic link keeps pointing at its (rewritten) target; the file keeps its mode."""
-    target = path.resolve()
-    mode = target.stat().st_mode & 0o7777
-    handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.chmod(temporary, mode)
-        os.replace(temporary, target)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    """Replace `path` by `text` whole or not at all (gearlang.atomic: a symbolic link keeps
+    pointing at its rewritten target, the file keeps its mode). A file without its owner's
+    write bit is refused (PermissionError), as it would be for a user other than root: the
+    rename could otherwise replace a file its owner marked read-only."""
+    if not path.resolve().stat().st_mode & stat.S_IWUSR:
+        raise PermissionError(errno.EACCES, "the file is read-only", str(path))
+    atomic.write_text(path, text)
 
 
 def run(args: argparse.Namespace) -> int:
