@@ -59,7 +59,8 @@ def expected_distance(layout: Layout, pair: PairFigures) -> float:
     backlash = pair.backlash + pair.opened_backlash
     if backlash <= 1e-9:
         return 0.0
-    spec = layout.specs[pair.a]
+    rack_first = layout.train.gears[pair.a].kind is GearKind.RACK   # `mesh bar -- pinion`
+    spec = layout.specs[pair.b if rack_first else pair.a]
     rb = spec.base_radius
     alpha_w = math.acos(min(1.0, rb / pair.pitch_radius_a))
     beta_b = math.atan(math.tan(abs(spec.helix)) * math.cos(spec.transverse_pressure_angle))

@@ -11,7 +11,7 @@ import math
 from gearlang.cad.layout.placement import PairFigures
 from gearlang.cad.profiles.involute import half_profile
 from gearlang.cad.spec import MM, GearSpec, inverse_involute
-from gearlang.model import MeshKind, Train
+from gearlang.model import GearKind, MeshKind, Train
 
 
 def standard_pair_figures(train: Train, specs: dict[str, GearSpec]) -> list[PairFigures]:
@@ -22,7 +22,7 @@ def standard_pair_figures(train: Train, specs: dict[str, GearSpec]) -> list[Pair
         a, b = specs[mesh.a], specs[mesh.b]
         backlash = float(train.bind(mesh.backlash)) * MM if mesh.backlash is not None else 0.0
         if mesh.kind is MeshKind.RACK:
-            gear = a if not b.internal and b.teeth else a
+            gear = b if train.gears[mesh.a].kind is GearKind.RACK else a   # the pinion, either order
             out.append(PairFigures(mesh.a, mesh.b, mesh.kind, gear.pitch_radius + gear.profile_shift * gear.module,
                                    gear.pitch_radius, gear.pitch_radius, backlash, "standard"))
             continue
