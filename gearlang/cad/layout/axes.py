@@ -91,9 +91,33 @@ def _place_rack_mate(layout: Layout, pa: Placement, pb: Placement, a_dist: float
         above = slot is not None and slot.above
         pb.x, pb.y = pa.x, pa.y + (a_dist if above else -a_dist)
     else:
-        pb.x = pa.x - a_dist * math.sin(pa.rack_turn)
-        pb.y = pa.y + a_dist * math.cos(pa.rack_turn)
+        c, s = math.cos(pa.rack_turn), math.sin(pa.rack_turn)
+        along = _clear_along(layout, pa, pb)
+        pb.x = pa.x + along * c - a_dist * s
+        pb.y = pa.y + along * s + a_dist * c
     pb.placed = True
+
+
+def _clear_along(layout: Layout, rack: Placement, pinion: Placement) -> float:
+    """How far along a placed rack's bar (its local +x from the bar's origin) a further
+    pinion goes: 0 for its first, else past every pinion already placed on the bar's tooth
+    side, its axis r_a + r_a' + m beyond theirs, so the tip circles clear by a module."""
+    train, specs = layout.train, layout.specs
+    rack_gear = rack.gears[0]
+    ra = max(specs[g].tip_radius for g in pinion.gears)
+    c, s = math.cos(rack.rack_turn), math.sin(rack.rack_turn)
+    along = 0.0
+    for mesh in train.meshes:
+        if mesh.kind is not MeshKind.RACK or rack_gear not in (mesh.a, mesh.b):
+            continue
+        mate = mesh.b if mesh.a == rack_gear else mesh.a
+        for q in layout.bodies.values():
+            if q is pinion or not q.placed or mate not in q.gears:
+                continue
+            u, v = q.x - rack.x, q.y - rack.y
+            if -u * s + v * c > 0:   # on the teeth's side
+                along = max(along, u * c + v * s + specs[mate].tip_radius + ra + specs[rack_gear].module)
+    return along
 
 
 def orient_racks(layout: Layout) -> None:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 from gearlang.cad.layout.bevel import contact_angles, phase_errors
-from gearlang.cad.layout.placement import Layout, PairFigures, Placement, pitch_fraction
+from gearlang.cad.layout.placement import Layout, PairFigures, Placement, in_mesh, pitch_fraction
 from gearlang.cad.layout.worm import worm_mate_phase
 from gearlang.cad.spec import GearSpec
 from gearlang.model import GearKind, MeshKind
@@ -57,17 +57,17 @@ def place_phases(layout: Layout) -> None:
                 progress = True
         # gears of one body turn together: relate siblings only through meshes (each has
         # its own phase), which the loop above already does
-    for p in layout.bodies.values():
+    for p in layout.bodies.values():   # a rack's teeth come from `rack_phase`, its phase 0
         for g in p.gears:
-            p.phase[g] = known.get(f"{p.name}:{g}", 0.0)
+            rack = train.gears[g].kind is GearKind.RACK
+            p.phase[g] = 0.0 if rack else known.get(f"{p.name}:{g}", 0.0)
     del specs
 
 
 def _adjacent(pa: Placement, pb: Placement, pair: PairFigures) -> bool:
     if pair.kind is MeshKind.BEVEL:
         return True   # every instance pair of a bevel mesh shares the apex
-    d = math.hypot(pa.x - pb.x, pa.y - pb.y)
-    return abs(d - pair.center_distance) < 1e-6 * max(1.0, pair.center_distance)
+    return in_mesh(pa, pb, pair)
 
 
 def _mate_phase(layout: Layout, pa: Placement, a: str, phi_a: float, pb: Placement, b: str,
@@ -75,8 +75,10 @@ def _mate_phase(layout: Layout, pa: Placement, a: str, phi_a: float, pb: Placeme
     sa, sb = layout.specs[a], layout.specs[b]
     gamma = math.atan2(pb.y - pa.y, pb.x - pa.x)
     ga, gb = layout.train.gears[a], layout.train.gears[b]
-    if gb.kind is GearKind.RACK or ga.kind is GearKind.RACK:
-        return 0.0  # racks are phased by their x offset (`rack_phase`)
+    if gb.kind is GearKind.RACK:   # the rack's 'phase': x0 of its teeth (`rack_phase`)
+        return rack_offset(layout, pb, b, pa, a, phi_a)
+    if ga.kind is GearKind.RACK:   # a pinion with a rack tooth in its space
+        return pinion_phase(layout, pa, a, phi_a, pb, b)
     if pair.kind is MeshKind.WORM:   # crossed axes: gearlang.cad.layout.worm
         return worm_mate_phase(layout, pa, a, phi_a, pb, b)
     if pair.kind is MeshKind.BEVEL:
@@ -136,11 +138,32 @@ def rack_phase(spec: GearSpec, layout: object, name: str) -> tuple[float, int, f
     ms = layout.specs[mate]  # type: ignore[attr-defined]
     pg = next(p for p in layout.bodies.values() if mate in p.gears)  # type: ignore[attr-defined]
     pr = next(p for p in layout.bodies.values() if name in p.gears)  # type: ignore[attr-defined]
-    turn = pr.rack_turn
-    u_gear = ((turn - math.pi / 2 - pg.phase[mate]) * ms.teeth / (2 * math.pi)) % 1.0
-    pitch = math.pi * spec.transverse_module
-    foot = (pg.x - pr.x) * math.cos(turn) + (pg.y - pr.y) * math.sin(turn)
-    foot += (pr.z.get(name, 0.0) - pg.z.get(mate, 0.0)) * math.tan(ms.helix)
-    x0 = -pitch * ((u_gear - 0.5 - foot / pitch) % 1.0)
+    x0 = rack_offset(layout, pr, name, pg, mate, pg.phase[mate])  # type: ignore[arg-type]
     shear = spec.face_width * math.tan(ms.helix)
     return x0, max(spec.teeth, 3), shear
+
+
+def _foot(layout: Layout, pr: Placement, rack: str, pg: Placement, gear: str) -> tuple[float, float]:
+    """(pitch, foot) of a rack and one pinion: the rack's transverse pitch, and the foot of
+    the pinion's axis on the bar's local x (moved by dz tan(beta) for a bar dz above it)."""
+    turn, ms = pr.rack_turn, layout.specs[gear]
+    foot = (pg.x - pr.x) * math.cos(turn) + (pg.y - pr.y) * math.sin(turn)
+    foot += (pr.z.get(rack, 0.0) - pg.z.get(gear, 0.0)) * math.tan(ms.helix)
+    return math.pi * layout.specs[rack].transverse_module, foot
+
+
+def rack_offset(layout: Layout, pr: Placement, rack: str, pg: Placement, gear: str, phi: float) -> float:
+    """x0 in [-p, 0) of a rack's teeth meshing pinion `gear` at phase phi: u_gear - u_rack
+    = 1/2 on the contact line (the pinion's direction rack_turn - pi/2)."""
+    pitch, foot = _foot(layout, pr, rack, pg, gear)
+    u_gear = ((pr.rack_turn - math.pi / 2 - phi) * layout.specs[gear].teeth / (2 * math.pi)) % 1.0
+    return -pitch * ((u_gear - 0.5 - foot / pitch) % 1.0)
+
+
+def pinion_phase(layout: Layout, pr: Placement, rack: str, x0: float, pg: Placement, gear: str) -> float:
+    """The phase of a pinion on a rack whose teeth sit at x0 + k p: the inverse of
+    `rack_offset`, u_gear = 1/2 + (foot - x0) / p, so a rack tooth lies in the pinion's
+    space on its contact line wherever along the bar the pinion is (a rack's second mate)."""
+    pitch, foot = _foot(layout, pr, rack, pg, gear)
+    u_gear = (0.5 + (foot - x0) / pitch) % 1.0
+    return pr.rack_turn - math.pi / 2 - u_gear * 2 * math.pi / layout.specs[gear].teeth

@@ -155,11 +155,21 @@ def mesh_instances(layout: Layout, pair: PairFigures) -> list[tuple[str, str]]:
         if pair.a not in pa.gears:
             continue
         for pb in layout.bodies.values():
-            if pair.b in pb.gears:
-                d = math.hypot(pa.x - pb.x, pa.y - pb.y)
-                if abs(d - pair.center_distance) < 1e-6 * max(1.0, d):
-                    out.append((pa.name, pb.name))
+            if pair.b in pb.gears and in_mesh(pa, pb, pair):
+                out.append((pa.name, pb.name))
     return out
+
+
+def in_mesh(pa: Placement, pb: Placement, pair: PairFigures) -> bool:
+    """Whether placed instances `pa` and `pb` are in mesh by `pair`: their axes at the
+    centre distance; a pinion's axis at it from its rack's pitch line, on the side the
+    bar's teeth face (its local +y), anywhere along the bar."""
+    if pair.kind is MeshKind.RACK and BodyKind.RACK in (pa.kind, pb.kind):
+        rack, gear = (pa, pb) if pa.kind is BodyKind.RACK else (pb, pa)
+        d = -(gear.x - rack.x) * math.sin(rack.rack_turn) + (gear.y - rack.y) * math.cos(rack.rack_turn)
+    else:
+        d = math.hypot(pa.x - pb.x, pa.y - pb.y)
+    return abs(d - pair.center_distance) < 1e-6 * max(1.0, pair.center_distance)
 
 
 def input_pitch(layout: Layout) -> float:
