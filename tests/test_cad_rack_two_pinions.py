@@ -82,7 +82,9 @@ def test_second_pinion_in_phase_with_the_rack():
     # at x = foot - arc, which must lie half a pitch from the bar tooth `nearest`
     arc = ((-math.pi / 2 - p2.phase["p2"]) % (2 * math.pi / Z2)) * R2   # from p2's tooth to the ray
     assert (foot - nearest - arc) % PITCH == pytest.approx(PITCH / 2, abs=1e-9)
+    # the bar (teeth x0 + k p, k = -15 .. 14) reaches past p2's tip circle: p2's contact on it
     assert count == 30
+    assert x0 + (count - 1 - count // 2) * PITCH + PITCH / 2 >= foot + RA2
 
 
 def test_cad_check_passes_both_meshes(tmp_path):
