@@ -30,6 +30,7 @@ import sympy
 from gearlang.analysis.constraints.planet_sets import JoinGroups
 from gearlang.diagnostics import Diagnostic, note
 from gearlang.model import Analysis, JointKind, MeshKind, ShiftKind, Train
+from gearlang.model.bindings import value_example
 from gearlang.exact import as_expr
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
@@ -384,7 +385,7 @@ def circulating_power(train: Train, analysis: Any = None) -> tuple[list[PowerFlo
             if flow is None:
                 # said, not silently left out: free teeth always, the rest when `tables` asks
                 if why is not None and (FREE_TEETH in why or "power" in block.tables):
-                    diagnostics.append(_no_mesh_powers(block, why))
+                    diagnostics.append(_no_mesh_powers(block, why, value_example(train)))
                 continue
             flows.append(flow)
             worst = _worst(flow)
@@ -393,12 +394,12 @@ def circulating_power(train: Train, analysis: Any = None) -> tuple[list[PowerFlo
     return flows, diagnostics
 
 
-def _no_mesh_powers(block: Analysis, why: str) -> Diagnostic:
+def _no_mesh_powers(block: Analysis, why: str, example: str = "`param NAME = 30`") -> Diagnostic:
     """Why a block's mesh powers (Eq. 1.29-1.32) are not given, with what would give them."""
     first = (", ".join(f"`{b}`" for b in block.inputs) + " -> " + ", ".join(f"`{b}`" for b in block.outputs)
              if block.inputs and block.outputs else "this block")
     if FREE_TEETH in why:
-        help_line = "give the tooth-count params values, e.g. `param Ns = 30`"
+        help_line = f"give the tooth-count params values, e.g. {example}"
     elif why.startswith("needs one input"):
         help_line = (f"ask for the power flow in a block of one input and one output, e.g. "
                      f"`output {block.outputs[0]}`" if block.outputs else "name one input and one output")

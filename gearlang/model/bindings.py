@@ -10,6 +10,8 @@ import sympy
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr
 
+    from gearlang.model import Train
+
 
 def resolve_bindings(raw: dict[sympy.Symbol, Expr]) -> dict[sympy.Symbol, Expr]:
     """Substitute values that name other parameters, dependencies first (no recursion)."""
@@ -26,3 +28,15 @@ def resolve_bindings(raw: dict[sympy.Symbol, Expr]) -> dict[sympy.Symbol, Expr]:
         used = {d: out[d] for d in graph[symbol] if d in out}
         out[symbol] = value.xreplace(used) if used else value
     return out
+
+
+def value_example(train: Train, value: int = 30) -> str:
+    """`param NAME = value` for the first parameter without a value that a tooth count of
+    `train` depends on: a help line's example written in the spec's own
+    names (any other name would declare a parameter nothing uses)."""
+    free: set[str] = set()
+    for gear in train.gears.values():
+        if gear.teeth is not None:
+            free |= {str(s) for s in train.bind(gear.teeth).free_symbols}
+    names = sorted(free) or sorted(p.name for p in train.params.values() if p.value is None)
+    return f"`param {names[0]} = {value}`" if names else f"`param NAME = {value}`"

@@ -18,6 +18,7 @@ from gearlang.analysis.losses.network import Network
 from gearlang.analysis.losses.results import Efficiency, MeshLoss
 from gearlang.diagnostics import Diagnostic, note, warning
 from gearlang.model import Analysis, Train
+from gearlang.model.bindings import value_example
 from gearlang.exact import as_expr
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
@@ -52,7 +53,7 @@ def analyze_losses(train: Train, analysis: Any = None) -> tuple[list[Efficiency]
                 # the kinematics already says so (its own code); a state that ungears the
                 # input (a neutral) is free by design, and the states' table shows it
                 if result != NOT_FOLLOWING and not (result == NOT_GEARED and setting[3] is not None):
-                    diagnostics.append(_skipped(setting, result, block))
+                    diagnostics.append(_skipped(setting, result, block, value_example(train)))
                 continue
             out.append(result)
             if result.self_locking:
@@ -182,12 +183,12 @@ def _unasked(train: Train, block: Analysis, index: int) -> Diagnostic:
                 help=f"name them, e.g. `analyze {{ input {a}  output {b}  tables efficiency }}`")
 
 
-def _skipped(setting: tuple, why: str, block: Analysis) -> Diagnostic:
+def _skipped(setting: tuple, why: str, block: Analysis, example: str = "`param NAME = 30`") -> Diagnostic:
     source, sink, held, state = setting[0], setting[1], setting[2], setting[3]
     held_text = f" with {', '.join(f'`{h}`' for h in held)} held" if held else ""
     held_text += f" in state `{state}`" if state is not None else ""
     return note("no-efficiency", f"no efficiency for `{source}` -> `{sink}`{held_text}: {why}",
-                block.span, help=_remedy(why))
+                block.span, help=_remedy(why).replace("`param Ns = 30`", example))
 
 
 def _remedy(why: str) -> str:

@@ -15,6 +15,7 @@ from gearlang.cad.layout.noncircular import noncircular_diagnostics
 from gearlang.cad.spec import MM, GearSpec
 from gearlang.diagnostics import Diagnostic, Label, error
 from gearlang.model import Gear, GearKind, Hand, Mesh, MeshKind, Train
+from gearlang.model.bindings import value_example
 
 SUPPORTED_MESHES = (MeshKind.EXTERNAL, MeshKind.INTERNAL, MeshKind.RACK, MeshKind.BEVEL, MeshKind.WORM)
 
@@ -42,7 +43,7 @@ def cad_diagnostics(train: Train) -> list[Diagnostic]:
             out.append(error("cad-symbolic-teeth", f"`{gear.name}` has no numeric tooth count"
                              + (f" (it depends on {names})" if names else ""),
                              spans.get("teeth", gear.span),
-                             help="give the parameter a value, e.g. `param Ns = 24`"))
+                             help=f"give the parameter a value, e.g. {value_example(train, 24)}"))
         elif gear.kind is GearKind.WORM:
             pass   # its starts are no tooth count (gearlang.cad.layout.worm)
         elif not teeth.is_integer or int(teeth) < 3:
