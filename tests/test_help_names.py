@@ -40,3 +40,36 @@ def test_cad_symbolic_teeth_names_the_free_tooth_count() -> None:
     fixed = SPEC.replace('param Zp "pinion teeth"', "param Zp = 24")
     assert not [d for d in cad_diagnostics(compile_text(fixed, "t.gear").model.trains[0])
                 if d.code == "cad-symbolic-teeth"]
+
+
+MENDED = [
+    ("    module 3 mm\n", "unit-needs-no-space", "module 3mm"),
+    ("    gear p1 (teeth 30)\n", "attr-needs-equals", "gear p1 (teeth = 30)"),
+    ("    gear p1 (teeth: 30)\n", "attr-needs-equals", "gear p1 (teeth = 30)"),
+    ("    mesh p1 p2\n", "mesh-needs-dashes", "mesh p1 -- p2"),
+    ("    mesh p1 -> p2\n", "mesh-needs-dashes", "mesh p1 -- p2"),
+    ("    revolute p1 frame\n", "joint-needs-arrow", "revolute p1 -> frame"),
+    ("    require mobility = 1\n", "comparison-needs-double-equals", "require mobility == 1"),
+    ("    brake B7 p1\n", "clutch-needs-colon", "brake B7 : p1"),
+]
+
+
+@pytest.mark.parametrize("line, code, fix", MENDED)
+def test_a_slips_help_mends_the_users_own_line(line: str, code: str, fix: str) -> None:
+    """The help of a syntax slip is the user's line mended (their names and values, not a
+    stock example), and the file with that line in its place gets past it."""
+    from gearlang.diagnostics import GearlangError
+
+    body = "train t {\n    ground frame\n    gear p1 (teeth = 20)\n    gear p2 (teeth = 40)\n"
+    with pytest.raises(GearlangError) as caught:
+        compile_text_or_raise(body + line + "}\n")
+    (found,) = caught.value.diagnostics
+    assert found.code == code and (found.help or "").startswith(f"write `{fix}`")
+    compile_text_or_raise(body + "    " + fix + "\n}\n")   # the mended file parses
+
+
+def compile_text_or_raise(text: str) -> None:
+    from gearlang.syntax.parser import parse
+    from gearlang.source import SourceFile
+
+    parse(SourceFile.from_text(text, "t.gear"))

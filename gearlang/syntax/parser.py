@@ -29,7 +29,7 @@ from gearlang.source import SourceFile
 from gearlang.syntax import ast
 from gearlang.syntax.build import Builder
 from gearlang.syntax.lexing import share_scanners
-from gearlang.syntax.slips import slip
+from gearlang.syntax.slips import mended_help, slip
 
 
 MAX_SOURCE_CHARS = Limits().source_chars  # the default; current().source_chars is in force
@@ -277,6 +277,9 @@ def _syntax_diagnostic(source: SourceFile, exc: UnexpectedInput) -> Diagnostic:
     if code is not None:
         for known, message, help_text, _ in _KNOWN_BAD:
             if known == code:
+                mended = mended_help(source, exc, code, parser())
+                if mended is not None:   # the user's own line, mended; the general note kept
+                    help_text = mended + (help_text[help_text.index(" ("):] if " (" in help_text else "")
                 return error(known, message, span, label=f"found {found}", help=help_text)
     expected = sorted(getattr(exc, "accepts", None) or getattr(exc, "expected", None) or [])
     shown = ", ".join(_pretty_terminal(e) for e in expected[:8])

@@ -1,5 +1,6 @@
 """Common slips and what to say about them: a misspelt keyword, another tool's word for one
-of ours, a percentage outside a tolerance, an unknown unit, a slip on the line after a mesh.
+of ours, a percentage outside a tolerance, an unknown unit, a slip on the line after a mesh;
+and the user's own line mended for the parser's known slips (`mended_help`).
 
 Each function takes the parser's error and gives a specific diagnostic, or None when the
 slip is not its own (gearlang.syntax.parser then tries the next, and its generic message).
@@ -173,3 +174,62 @@ def _keywords(grammar: Lark, terminals: Iterable[str]) -> list[str]:
         if pattern.type == "str" and pattern.value.isidentifier():
             out.append(pattern.value)
     return out
+
+
+# code -> the edits that mend it at the offending token: (token text or None for any
+# token, "insert" before it or "replace" it, the new text)
+_MENDS: dict[str, tuple[tuple[str | None, str, str], ...]] = {
+    "setting-needs-no-equals": (("=", "replace", ""),),
+    "attr-needs-equals": ((":", "replace", "="), (None, "insert", "= ")),
+    "comparison-needs-double-equals": (("=", "replace", "=="),),
+    "unit-needs-no-space": ((None, "glue", ""),),
+    "mesh-needs-dashes": (("-", "replace", "--"), ("->", "replace", "--"), (",", "replace", "--"),
+                          (None, "insert", "-- ")),
+    "joint-needs-arrow": (("--", "replace", "->"), ("=", "replace", "->"), (None, "insert", "-> ")),
+    "state-needs-colon": (("=", "replace", ":"), (None, "insert", ": ")),
+    "clutch-needs-colon": ((None, "insert", ": "),),
+}
+
+
+def mended_help(source: SourceFile, exc: UnexpectedInput, code: str, grammar: Lark) -> str | None:
+    """`write `LINE``: the user's own line with the slip `code` names mended at the offending
+    token, when the mended text parses past that line (so the help's code is valid there
+    and keeps the user's names and values); None when no mend of `code` does."""
+    token = getattr(exc, "token", None)
+    if not isinstance(exc, UnexpectedToken) or token is None or token.start_pos is None \
+            or token.type == "$END":
+        return None
+    text, start, end = source.text, token.start_pos, token.end_pos or token.start_pos
+    line_start = text.rfind("\n", 0, start) + 1
+    line_end = text.find("\n", start)
+    line_end = len(text) if line_end < 0 else line_end
+    for value, how, new in _MENDS.get(code, ()):
+        if value is not None and str(token) != value:
+            continue
+        if how == "replace":
+            middle = f" {new.strip()} " if new.strip() else " "
+            mended = text[:start].rstrip(" \t") + middle + text[end:].lstrip(" \t")
+        elif how == "glue":
+            mended = text[:start].rstrip(" \t") + text[start:]
+        else:
+            mended = text[:start] + new + text[start:]
+        new_end = line_end + len(mended) - len(text)
+        if _parses_past(mended, grammar, new_end):
+            line = mended[line_start:new_end].split("//", 1)[0].strip()
+            if line and len(line) <= 100 and "`" not in line:
+                return f"write `{line}`"
+    return None
+
+
+def _parses_past(text: str, grammar: Lark, offset: int) -> bool:
+    """Whether `text` parses, or fails only beyond `offset` (a later slip of its own)."""
+    try:
+        grammar.parse(text)
+    except RecursionError:   # nesting the first parse survived: no claim about the mend
+        return False
+    except UnexpectedInput as again:
+        at = getattr(getattr(again, "token", None), "start_pos", None)
+        if at is None:
+            at = getattr(again, "pos_in_stream", None)
+        return at is not None and at > offset
+    return True
