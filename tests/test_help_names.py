@@ -73,3 +73,24 @@ def compile_text_or_raise(text: str) -> None:
     from gearlang.source import SourceFile
 
     parse(SourceFile.from_text(text, "t.gear"))
+
+
+def test_an_unknown_tooth_system_close_to_a_stock_one_is_told_both_steps() -> None:
+    """`tooth_system iso35`, nothing imported: the stdlib's `iso53` needs its import and its
+    name; following the help leaves no diagnostic about the tooth system."""
+    body = "train t {\n    tooth_system NAME\n    ground frame\n    gear a (teeth = 20)\n}\n"
+    (found,) = [d for d in compile_text(body.replace("NAME", "iso35"), "t.gear").diagnostics
+                if d.code == "unknown-tooth-system"]
+    assert "`import std.tooth_systems.iso53`" in (found.help or "") and "`tooth_system iso53`" in (found.help or "")
+    fixed = "import std.tooth_systems.iso53\n" + body.replace("NAME", "iso53")
+    assert not [d for d in compile_text(fixed, "t.gear").diagnostics if "tooth" in d.code]
+
+
+def test_a_drive_power_without_a_speed_is_told_with_its_own_member() -> None:
+    text = ("train t {\n    ground frame\n    gear p1 (teeth = 20)\n    gear p2 (teeth = 40)\n"
+            "    revolute p1, p2 -> frame\n    mesh p1 -- p2\n"
+            "    analyze { input p1 output p2 drive p1 = 5kW }\n}\n")
+    (found,) = [d for d in compile_text(text, "t.gear").diagnostics if d.code == "drive-needs-speed"]
+    assert found.help == "write `drive p1 = 3000rpm, 5kW`"
+    fixed = text.replace("drive p1 = 5kW", "drive p1 = 3000rpm, 5kW")
+    assert not [d for d in compile_text(fixed, "t.gear").diagnostics if d.severity.value == "error"]

@@ -292,6 +292,13 @@ def _stdlib_import(name: str) -> str | None:
 
     if name.replace("_", "").isalnum() and (stdlib_dir() / "tooth_systems" / f"{name}.gear").is_file():
         return f"add `import std.tooth_systems.{name}` at the top of the file"
+    import difflib
+
+    stock = sorted(p.stem for p in (stdlib_dir() / "tooth_systems").glob("*.gear"))
+    close = difflib.get_close_matches(name, stock, n=1, cutoff=0.6)
+    if close:   # `iso35`: both the import and the name are needed
+        return (f"did you mean the standard library's `{close[0]}`? add `import "
+                f"std.tooth_systems.{close[0]}` at the top of the file and write `tooth_system {close[0]}`")
     return None
 
 

@@ -305,7 +305,7 @@ def _drive(el: Reporting, ctx: Context, item: ast.AnalyzeDrive, evaluate: Evalua
     if power is not None:
         if speed is None or torque is not None:
             el.diagnostics.add(error("drive-needs-speed", "a drive power needs a speed (and no torque)",
-                                     item.span, help="write `drive sun = 3000rpm, 5kW`"))
+                                     item.span, help=f"write `drive {item.ref.dotted} = 3000rpm, 5kW`"))
             return None
         if speed == 0:
             el.diagnostics.add(error("division-by-zero", "a power at zero speed", item.span,
