@@ -94,3 +94,11 @@ def test_a_drive_power_without_a_speed_is_told_with_its_own_member() -> None:
     assert found.help == "write `drive p1 = 3000rpm, 5kW`"
     fixed = text.replace("drive p1 = 5kW", "drive p1 = 3000rpm, 5kW")
     assert not [d for d in compile_text(fixed, "t.gear").diagnostics if d.severity.value == "error"]
+
+
+def test_a_searched_param_in_a_component_keeps_its_range_in_the_help() -> None:
+    text = ("component stage(pinion) {\n    port input\n    ground frame\n    param wheel in 40..50\n"
+            "    gear input (teeth = pinion)\n    revolute input -> frame\n}\n"
+            "train t { ground frame; set s = stage(pinion = 20) }\n")
+    (found,) = [d for d in compile_text(text, "t.gear").diagnostics if d.code == "search-in-component"]
+    assert "`param wheel in 40..50` in the train" in (found.help or "")

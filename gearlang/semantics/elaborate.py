@@ -165,7 +165,7 @@ class TrainElaborator:
                 self.diagnostics.add(error(
                     "search-in-component", "a component's local `param` cannot be searched",
                     s.domain.span, help="make it a parameter of the component and search the train's own: "
-                    f"`param {s.name.text} in 12..60` in the train, passed in the `set` as "
+                    f"`param {s.name.text} in {s.domain.span.text.strip()}` in the train, passed in the `set` as "
                     f"`{s.name.text} = {s.name.text}`"))
             elif s.value is None:
                 self.diagnostics.add(error("missing-value", "a component's local `param` needs a value",
