@@ -124,7 +124,7 @@ def test_free_tooth_counts_are_told_to_take_values() -> None:
         "gear b (teeth = 40)", "gear b (teeth = Nb)")
     (d,) = [d for d in analyze(text).diagnostics if d.code == "no-efficiency"]
     assert "the tooth counts need values" in d.message
-    assert d.help == "give every tooth count's param a value, e.g. `param Ns = 30`"
+    assert d.help == "give every tooth count's param a value, e.g. `param Nb = 30`"   # the spec's own param
 
 
 def test_a_pair_without_a_module_is_asked_for_one() -> None:
