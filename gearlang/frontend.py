@@ -5,7 +5,8 @@ syntax (parse, AST) -> semantics (imports, scopes, elaboration, checks) -> model
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 import os
 from pathlib import Path
 from typing import Iterable

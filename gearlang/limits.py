@@ -11,7 +11,7 @@ import contextlib
 import dataclasses
 import math
 from contextvars import ContextVar
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import Any, Iterator
 
 

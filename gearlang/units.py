@@ -9,7 +9,7 @@ suffix the grammar accepts to its exact SI factor and dimension.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 import sympy
 

@@ -30,7 +30,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "gearlang"
 STAGES: dict[str, int] = {
     # foundations every stage uses: source text, spans, diagnostics, exact numbers, limits
     "_paths": 0, "_version": 0, "atomic": 0, "source": 0, "diagnostics": 0,   # diagnostics/render too
-    "exact": 0, "limits": 0, "units": 0,
+    "exact": 0, "limits": 0, "units": 0, "records": 0,   # records: data classes made without exec
     # notebook display protocol: the types answer from it, the facade installs the renderer
     "display": 0,
     "syntax": 1,

@@ -43,7 +43,8 @@ import threading
 import time
 from contextlib import contextmanager
 from contextvars import ContextVar
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import Any, Callable, Iterator, Protocol, TypeVar
 
 import sympy

@@ -22,7 +22,8 @@ planets N_p = (N_r - N_s)/2 of each ring, (N_s + N_r1)/(N_r2 - N_r1).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
 import sympy

@@ -12,7 +12,8 @@ names a ratio/reduction or sign slip); what cannot be decided (free params) is a
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy

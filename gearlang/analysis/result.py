@@ -10,7 +10,8 @@ Everything is exact sympy; "symbolic" values keep the train's params as symbols,
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any, Iterable, Mapping
 
 import sympy

@@ -8,7 +8,8 @@ This module imports nothing from gearlang.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
+from gearlang.records import dataclass
 
 MM = 1000.0   # millimetres per metre: the model is in SI metres, every GearSpec in mm
 

@@ -15,7 +15,8 @@ import argparse
 import json
 import os
 import sys
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from pathlib import Path
 
 from gearlang._version import __version__

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 from gearlang.limits import current
 import difflib
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from enum import Enum
 from typing import Iterable, Iterator
 

@@ -11,7 +11,7 @@ resolve through here, so they agree.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import Iterator, Union
 
 from gearlang.semantics.imports import LoadedFile

@@ -14,7 +14,8 @@ A parameter without a value stays free in both.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from enum import Enum
 
 from typing import TYPE_CHECKING, Union, overload

@@ -8,7 +8,8 @@ spans it came from, or a table whose cells are sympy objects or text. The builde
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import Callable, Iterator, Sequence, Union
 
 import sympy

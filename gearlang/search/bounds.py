@@ -11,7 +11,7 @@ margin is decided by its bound, and an equation's own test still runs on what is
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import Any, Callable, Sequence
 
 import numpy as np

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy

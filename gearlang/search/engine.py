@@ -13,7 +13,8 @@ from __future__ import annotations
 import os
 import time
 import uuid
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from fractions import Fraction
 from typing import Any, Callable
 

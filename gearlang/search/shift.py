@@ -8,7 +8,8 @@ the analysis counts a state's, so a declared state and the same combination agre
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from itertools import combinations
 from typing import Any
 

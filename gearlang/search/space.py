@@ -9,7 +9,7 @@ every value of the rest, so a worker can prune level by level, as nested loops d
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from functools import cached_property
 from fractions import Fraction
 

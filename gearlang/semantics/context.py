@@ -7,7 +7,8 @@ in joints, meshes and analysis blocks). Instances expose only their ports.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 
 from gearlang.diagnostics import Diagnostics, Label, did_you_mean, error
 from gearlang.semantics.expressions import Value

@@ -7,7 +7,7 @@ file can never run code (no eval, sympify or parse_expr anywhere).
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import Callable
 
 import sympy

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from gearlang.limits import Limits, current
 import os
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from pathlib import Path
 
 from gearlang._paths import stdlib_dir

@@ -7,7 +7,8 @@ instantiates them in their own file's scope.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 
 import sympy
 

@@ -24,7 +24,8 @@ import json
 import os
 import threading
 from collections import OrderedDict
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
+from gearlang.records import dataclass
 from pathlib import Path
 from typing import Any, Callable, Generic, Hashable, Iterable, TypeVar
 from urllib.parse import unquote, urlparse

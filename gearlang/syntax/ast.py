@@ -6,7 +6,7 @@ Expressions stay syntax here; semantics turns them into sympy objects node by no
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from fractions import Fraction
 from typing import Union
 

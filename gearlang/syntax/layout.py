@@ -10,7 +10,8 @@ kind (`gear    sun     (teeth = 30)`) and lines up their trailing comments.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 
 WIDTH = 100
 """The line width the layout keeps code within (trailing comments may run past it)."""

@@ -8,7 +8,8 @@ them over a train and turns violations into diagnostics.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any, Iterable, Sequence
 
 import sympy

@@ -20,7 +20,7 @@ kernel's basis; the generic form the pairs of meshes of a planet body (`_pairwis
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from functools import reduce
 from typing import TYPE_CHECKING, Callable, Sequence
 

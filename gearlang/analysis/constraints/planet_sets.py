@@ -12,7 +12,7 @@ without the kinematics graph.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 import sympy
 

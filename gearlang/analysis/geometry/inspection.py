@@ -14,7 +14,7 @@ their spaces (KHK: e = m_t (pi/2 + 2 x tan a_n)). Lengths are metres, angles rad
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any, Callable
 

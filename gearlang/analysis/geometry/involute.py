@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any, Callable
 
 import mpmath

@@ -5,7 +5,8 @@ the JSON contract (lengths in mm, angles in degrees; inches for IPS rows)."""
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy

@@ -31,7 +31,8 @@ bodies that use the eliminated speed, so n stacked planetaries close in near-lin
 from __future__ import annotations
 
 from collections import defaultdict, deque
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from fractions import Fraction
 from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING, Iterable, Mapping

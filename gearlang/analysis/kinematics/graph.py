@@ -12,7 +12,8 @@ networkx views on demand, so the analysis (and `gearlang check`) does not import
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 from gearlang import diagnostics as dg

@@ -12,7 +12,7 @@ pi (1/z1 - 1/z2) / cos(beta_b) (...) for an internal one (his u negative: (u - 1
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Iterable
 
 import sympy

@@ -12,7 +12,7 @@ or whose directions never settle, is self-locking from that input.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Mapping
 
 import sympy

@@ -9,7 +9,7 @@ are listed in `skipped`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Iterable
 
 import sympy

@@ -14,7 +14,8 @@ with d(phi_o)/dv = g. A negative k is a concave stretch; there g' is too high (s
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy

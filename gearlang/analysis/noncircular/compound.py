@@ -11,7 +11,7 @@ a note.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import Any
 
 import sympy

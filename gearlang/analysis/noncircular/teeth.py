@@ -22,7 +22,7 @@ faster than any power of the step. `noncircular-teeth-fit` warns where a given m
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 from gearlang.diagnostics import Diagnostic, warning

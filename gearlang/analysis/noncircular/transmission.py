@@ -16,7 +16,8 @@ kinematics/angles.py).
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 

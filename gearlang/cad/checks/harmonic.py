@@ -8,7 +8,7 @@ gearlang.cad.checks.meshes. No OCP import here.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 import numpy as np
 

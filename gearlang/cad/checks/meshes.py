@@ -17,7 +17,7 @@ tooth counts are even).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 from gearlang.cad.checks.verify import MeshCheck, check_mesh
 from gearlang.cad.layout.harmonic import wave_period, wave_pose

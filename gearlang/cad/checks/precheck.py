@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Set as AbstractSet
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 import numpy as np
 

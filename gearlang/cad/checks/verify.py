@@ -11,7 +11,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 import numpy as np
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Common

@@ -17,7 +17,8 @@ no build123d or OCP, so the flat export runs without the solids.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from functools import lru_cache
 
 import numpy as np

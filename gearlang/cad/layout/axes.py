@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 from gearlang.analysis.geometry.axes import off_main_axis
 from gearlang.cad.layout.bevel import place_bevel

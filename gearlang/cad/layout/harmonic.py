@@ -18,7 +18,7 @@ No OCP import here.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 from gearlang.cad.profiles.wave import Wave
 from gearlang.model import MeshKind

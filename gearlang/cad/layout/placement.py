@@ -10,7 +10,8 @@ in order); the solids, checks and codegen read them. No OCP import here.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import Callable
 
 from gearlang.cad.spec import MM, GearSpec

@@ -30,7 +30,7 @@ face. No OCP import here.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 from gearlang.cad.spec import GearSpec
 from gearlang.model import GearKind, MeshKind, Train

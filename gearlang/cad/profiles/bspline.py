@@ -11,7 +11,7 @@ one clamped B-spline with knots of multiplicity `degree` at the joins. Pure nump
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from functools import lru_cache
 from typing import Callable
 

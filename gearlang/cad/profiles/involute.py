@@ -17,7 +17,7 @@ interpolated by a B-spline (`gearlang.cad.profiles.bspline`). Pure numpy/scipy: 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 import numpy as np
 from scipy.optimize import brentq

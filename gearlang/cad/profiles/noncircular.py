@@ -24,7 +24,7 @@ gearlang's own B-spline refit only).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np

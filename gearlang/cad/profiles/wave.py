@@ -19,7 +19,7 @@ on +x). No OCP here (`gearlang codegen` writes the map as its formula).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from functools import lru_cache
 from typing import Callable
 

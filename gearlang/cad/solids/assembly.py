@@ -11,7 +11,8 @@ drive's flexspline is built deformed where its wave generator stands (`wave_body
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import Callable, Hashable, NamedTuple
 
 from OCP.TopoDS import TopoDS_Shape

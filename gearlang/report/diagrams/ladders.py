@@ -5,7 +5,7 @@ gears and the spread), from the analysis' state solutions, exact.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 import sympy
 

@@ -11,7 +11,7 @@ scaled to the smallest whole numbers, the lowest node at 0.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from math import gcd, lcm
 
 import sympy

@@ -8,7 +8,7 @@ bodies joined to it: `join gs.front_carrier, gs.rear_ring, output` is one member
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 from typing import Any
 
 import sympy

@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from gearlang.records import dataclass
 
 import networkx as nx
 

@@ -6,7 +6,8 @@ Apart from elaborate.py so that meshes.py can fill it without importing the elab
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import Protocol
 
 import sympy

@@ -7,7 +7,8 @@ tooth system; diametral pitch is the IPS alternative to the module (m = 1/P_d).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
+from gearlang.records import dataclass
 from typing import Callable
 
 import sympy
