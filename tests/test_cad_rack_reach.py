@@ -6,8 +6,12 @@ Oracles by hand, m = 2 mm, alpha = 20 deg, no shift: p = pi m = 6.2832 mm; a pin
 of contact on the rack reaches g_a = h_a / sin(alpha) toward the rack's tip line and g_f =
 sqrt(r_a^2 - r_b^2) - r sin(alpha) toward its own tip circle; along the bar e = max(g_a,
 g_f) cos(alpha) = 2 / tan(20 deg) = 5.4950 mm for z = 16, 20 (g_f cos(alpha) = 4.158, 4.320
-mm). A bar of n teeth at x0 = -p/2 (a tooth of a phase-0 pinion straight down) has teeth
-centred at -p/2 + k p, k = -(n // 2) .. n - 1 - n // 2, and ends half a pitch past them.
+mm). A bar of n teeth under a phase-0 pinion (a tooth of it straight down) has its teeth
+centred at -p/2 + k p and ends half a pitch past its end teeth, so on whole pitches: a p
+and (a + n) p. H64: a bar without `at` is centred on the span its pinions' paths of
+contact need, [min f - e, max f + e]: a is the integer whose middle (a + n/2) p lies
+nearest that span's middle, the lower on a tie (`_bar`, by trying every a); the old
+layout centred it on its first pinion (a = -(n // 2) - 1).
 """
 
 from __future__ import annotations
@@ -73,8 +77,19 @@ def _reach(z: int) -> float:
     return max(M / math.sin(ALPHA), g_f) * math.cos(ALPHA)
 
 
-def _ends(n: int) -> tuple[float, float]:
-    return -P / 2 - (n // 2) * P - P / 2, -P / 2 + (n - 1 - n // 2) * P + P / 2
+def _bar(n: int, span: tuple[float, float]) -> tuple[float, float]:
+    """The ends of an n-tooth bar on whole pitches, its middle nearest the span's."""
+    middle = (span[0] + span[1]) / 2
+    a = min(range(-200, 200), key=lambda a: (abs((a + n / 2) * P - middle), a))
+    return a * P, (a + n) * P
+
+
+def _carries(ends: tuple[float, float], span: tuple[float, float]) -> bool:
+    return ends[0] <= span[0] + 1e-9 and ends[1] >= span[1] - 1e-9
+
+
+# p1 at 0 and p2 r_a1 + r_a2 + m = 42 mm along the bar: the span their paths need
+SPAN_TWO = (-_reach(16), 42 + _reach(20))
 
 
 def test_the_reach_by_hand():
@@ -83,23 +98,31 @@ def test_the_reach_by_hand():
     found = {pinion: (f, e) for _, _, _, pinion, f, e in contacts(layout)}
     assert found["p1"] == pytest.approx((0.0, _reach(16)), abs=1e-9)
     assert found["p2"] == pytest.approx((18 + 22 + M, _reach(20)), abs=1e-9)   # r_a1 + r_a2 + m
-    assert _reach(20) == pytest.approx(5.4950, abs=1e-4)
-    assert bar_ends(layout, "bar") == pytest.approx(_ends(12), abs=1e-9)     # -7 p, 5 p
+    assert _reach(20) == pytest.approx(5.4950, abs=1e-4) and _reach(16) == pytest.approx(5.4950, abs=1e-4)
+    # the span -5.495 .. 47.495 (middle 21.0): 12 teeth from -3 p to 9 p (middle 3 p = 18.85;
+    # 4 p = 25.13 is further); the old layout, -7 p to 5 p, missed p2
+    assert _bar(12, SPAN_TWO) == pytest.approx((-3 * P, 9 * P), abs=1e-9)
+    assert bar_ends(layout, "bar") == pytest.approx(_bar(12, SPAN_TWO), abs=1e-9)
 
 
 def test_a_bar_short_of_the_second_pinion_is_refused():
-    """12 teeth end at 5 p = 31.42 mm; p2's contact reaches 42 + 5.495 = 47.49 mm. The bar
-    reaches it when (n - 1 - n // 2) p >= 47.49 mm: n = 17 (8 p = 50.27), not 16 (7 p =
-    43.98). The old code built the mesh off the bar (`cad --check`: min distance 895 um)."""
-    layout = _layout(TWO.replace("TEETH", "12"))
+    """H64: the bar centred on its pinions' span. A bar on whole pitches [a p, (a + n) p]
+    carries -5.495 .. 47.495 mm when a <= -1 (a p <= -5.495) and a + n >= 8 (7 p = 43.98 <
+    47.495 <= 8 p): n >= 9, 9 teeth from -p to 8 p; with 8 teeth no a does. Centred, 12
+    teeth carry both (the old layout, centred on p1, refused them and asked for 17). 8 teeth,
+    from -p to 7 p, are refused, the help asking for 9."""
+    assert all(not _carries((a * P, (a + 8) * P), SPAN_TWO) for a in range(-50, 50))
+    need = next(n for n in range(3, 40) if any(_carries((a * P, (a + n) * P), SPAN_TWO)
+                                               for a in range(-50, 50)))
+    assert need == 9 and _carries(_bar(9, SPAN_TWO), SPAN_TWO)
+    assert _bar(8, SPAN_TWO) == pytest.approx((-P, 7 * P), abs=1e-9)
+    layout = _layout(TWO.replace("TEETH", "8"))
     errors = _errors(layout)
     assert [d.code for d in errors] == ["cad-rack-too-short"]
-    need = next(n for n in range(12, 40) if _ends(n)[1] >= 42 + _reach(20))
-    assert need == 17
     assert f"`rack bar (teeth = {need})`" in errors[0].help
     assert errors[0].span.line == 11                     # `mesh bar -- p2`
     assert "`p2`" in errors[0].message
-    assert [d.code for d in _errors(_layout(TWO.replace("TEETH", "16")))] == ["cad-rack-too-short"]
+    assert _errors(_layout(TWO.replace("TEETH", "12"))) == []
     assert _errors(_layout(TWO.replace("TEETH", str(need)))) == []
     from gearlang.frontend import compile_text
     fixed = TWO.replace("    rack bar (teeth = TEETH)", "    " + errors[0].help.split("`")[1])
@@ -107,31 +130,38 @@ def test_a_bar_short_of_the_second_pinion_is_refused():
 
 
 def test_the_racks_travel_by_hand():
-    """A 10-tooth bar below a 20-tooth pinion (ends -6 p and 4 p) slides +w r = 20 mm/rad:
-    it keeps the contact (-+5.495 mm) on its teeth for s in [5.495 - 4p, 6p - 5.495], so
-    theta in [-0.9819, +1.6102] rad (-56.26 .. 92.26 deg)."""
+    """A 10-tooth bar below a 20-tooth pinion, centred on its path (-+5.495 mm): -5 p to 5 p
+    (the old layout: -6 p to 4 p). It slides +w r = 20 mm/rad and keeps the contact on its
+    teeth for s in [5.495 - 5p, 5p - 5.495]: theta within -+1.2960 rad (74.26 deg)."""
     from gearlang.cad.checks.racks import travel
     layout = _layout(SLIDE.replace("TEETH", "10").replace("AT", "40mm, 0mm"))
-    lo, hi = _ends(10)
     e, k = _reach(20), 20.0
+    lo, hi = _bar(10, (-e, e))
+    assert (lo, hi) == pytest.approx((-5 * P, 5 * P), abs=1e-9)
     assert travel(layout) == pytest.approx(((e - hi) / k, (-e - lo) / k), abs=1e-9)
-    assert math.degrees(travel(layout)[1]) == pytest.approx(92.26, abs=0.01)
+    assert math.degrees(travel(layout)[1]) == pytest.approx(74.26, abs=0.01)
 
 
 def test_a_gear_the_bar_slides_into_is_refused():
-    """Idler i (r_a = 22 mm) at (40, 0): at rest the bar (x in [-6 p, 4 p] = [-37.7, 25.1],
-    y in [-28.5, -18]) clears its disc by hypot(40 - 4 p, 18) - 22 = 1.35 mm; slid to the end
-    of its travel (+32.2 mm, x up to 57.3) it spans x = 40 and the disc reaches 22 - 18 =
-    4 mm into it, deepest at 92.26 deg. The old check (input angle 0) passed it. At (32,
-    24), as far from p, its tips stop at y = 24 - 22 = 2 mm, clear over any travel."""
+    """A 9-tooth bar below p, centred on p's path to the pitch (a tie: -5 p to 4 p, not
+    -4 p to 5 p), and idler i (r_a = 22 mm) at (40, 0): at rest the bar (x in [-5 p, 4 p] =
+    [-31.4, 25.1], y in [-28.5, -18]) clears its disc by hypot(40 - 4 p, 18) - 22 = 1.35 mm;
+    slid to the end of its travel (5 p - 5.495 = +25.9 mm, 74.26 deg; x up to 51.05) it spans
+    x = 40 and the disc reaches 22 - 18 = 4 mm into it. The old check (input angle 0) passed
+    it. At (32, 24), as far from p, its tips stop at y = 24 - 22 = 2 mm, clear over any
+    travel."""
     from gearlang.cad.checks.clearance import clearance_diagnostics
-    layout = _layout(SLIDE.replace("TEETH", "10").replace("AT", "40mm, 0mm"))
-    assert math.hypot(40 - _ends(10)[1], 18) - 22 == pytest.approx(1.35, abs=0.01)
+    e = _reach(20)
+    assert _bar(9, (-e, e)) == pytest.approx((-5 * P, 4 * P), abs=1e-9)
+    layout = _layout(SLIDE.replace("TEETH", "9").replace("AT", "40mm, 0mm"))
+    assert math.hypot(40 - 4 * P, 18) - 22 == pytest.approx(1.35, abs=0.01)
+    assert 4 * P + 5 * P - e > 40
     found = clearance_diagnostics(layout)
     assert [d.code for d in found] == ["cad-body-interference"]
     assert float(found[0].message.split("by ")[1].split(" mm")[0]) == pytest.approx(22 - 18, rel=1e-3)
-    assert "92.26 deg" in found[0].notes[0]
-    assert clearance_diagnostics(_layout(SLIDE.replace("TEETH", "10").replace("AT", "32mm, 24mm"))) == []
+    assert f"{math.degrees((5 * P - e) / 20):.4g} deg" == "74.26 deg"
+    assert "74.26 deg" in found[0].notes[0]
+    assert clearance_diagnostics(_layout(SLIDE.replace("TEETH", "9").replace("AT", "32mm, 24mm"))) == []
 
 
 def test_an_unmeshed_rack_of_two_teeth():
@@ -212,24 +242,27 @@ def test_a_helical_bars_ends_hold_at_both_faces(hand: str, mate: str, sign: int)
 
 
 def test_a_pinion_off_the_bars_low_end_is_refused_with_teeth_that_reach_it():
-    """H62's K9, K10. p1 at (0, 0) over a 12-tooth bar (-7 p .. 5 p = -43.98 .. 31.42 mm),
-    p2 at (-42, 4) on it (r 20: its axis 16 + 4 = 20 above the pitch line): p2's contact
-    spans -42 -+ 5.495 mm, past the low end. Every pinion's contact, -47.495 .. 5.495, is
-    carried when -(n // 2 + 1) p <= -47.495 (n // 2 >= 7) and (n - 1 - n // 2) p >= 5.495:
-    n = 14."""
+    """H62's K9, K10. p1 at (0, 0), p2 at (-42, 4) on the bar (r 20: its axis 16 + 4 = 20
+    above the pitch line): p2's contact spans -42 -+ 5.495 mm; every pinion's contact,
+    -47.495 .. 5.495 (middle -21.0), is carried by [a p, (a + n) p] when a <= -8 and
+    a + n >= 1: n = 9. H64: 8 teeth centred on that span run -7 p .. p (-43.98 .. 6.28 mm),
+    short at the low end only (-8 p .. 0 is further off the middle and misses p1)."""
     from gearlang.cad.checks.racks import contacts
-    text = TWO.replace("TEETH", "12").replace("revolute p1, p2 -> frame",
-                                              "revolute p1 -> frame at (0mm, 0mm)\n"
-                                              "    revolute p2 -> frame at (-42mm, 4mm)")
+    text = TWO.replace("TEETH", "8").replace("revolute p1, p2 -> frame",
+                                             "revolute p1 -> frame at (0mm, 0mm)\n"
+                                             "    revolute p2 -> frame at (-42mm, 4mm)")
     layout = _layout(text)
     found = {pinion: (f, e) for _, _, _, pinion, f, e in contacts(layout)}
     assert sorted(found) == ["p1", "p2"]
     assert found["p1"] == pytest.approx((0.0, _reach(16)), abs=1e-9)
     assert found["p2"] == pytest.approx((-42.0, _reach(20)), abs=1e-9)
-    assert _ends(12)[0] > -42 - _reach(20) and _ends(12)[1] >= _reach(16)     # short at its low end only
-    need = next(n for n in range(12, 40) if _ends(n)[0] <= -42 - _reach(20) and _ends(n)[1] >= _reach(16))
-    assert need == 14
+    span = (-42 - _reach(20), _reach(16))
+    ends = _bar(8, span)
+    assert ends == pytest.approx((-7 * P, P), abs=1e-9)
+    assert ends[0] > span[0] and ends[1] >= span[1]     # short at its low end only
+    need = next(n for n in range(3, 40) if any(_carries((a * P, (a + n) * P), span) for a in range(-50, 50)))
+    assert need == 9 and _carries(_bar(need, span), span)
     errors = _errors(layout)
     assert [d.code for d in errors] == ["cad-rack-too-short"] and "`p2`" in errors[0].message
     assert f"`rack bar (teeth = {need})`" in (errors[0].help or "")
-    assert _errors(_layout(text.replace("rack bar (teeth = 12)", f"rack bar (teeth = {need})"))) == []
+    assert _errors(_layout(text.replace("rack bar (teeth = 8)", f"rack bar (teeth = {need})"))) == []

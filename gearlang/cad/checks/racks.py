@@ -24,24 +24,12 @@ if TYPE_CHECKING:
     from gearlang.cad.layout.placement import Layout, PairFigures, Placement
 
 
-def contact_reach(layout: Layout, pair: PairFigures, pinion: str, rack: str) -> float:
-    """e (mm): how far along the bar, either side of the pitch point, the pinion's path of
-    contact on the rack reaches (the module docstring)."""
-    sp, sr = layout.specs[pinion], layout.specs[rack]
-    alpha = sp.transverse_pressure_angle
-    r, rb = sp.pitch_radius, sp.base_radius
-    g_f = math.sqrt(max(sp.tip_radius ** 2 - rb ** 2, 0.0)) - r * math.sin(alpha)
-    g_a = (r - pair.center_distance + sr.addendum * sr.module) / math.sin(alpha)
-    return max(g_f, g_a, 0.0) * math.cos(alpha)
-
-
 def bar_ends(layout: Layout, rack: str, count: int | None = None) -> tuple[float, float]:
     """(lo, hi): the bar's ends on its local x that hold at every height of its face (a
     sheared bar's ends move by b tan(beta) up the face); `count` teeth instead of its own."""
     from gearlang.cad.layout.phases import rack_phase
     spec = layout.specs[rack]
-    x0, teeth, shear = rack_phase(spec, layout, rack)
-    n = teeth if count is None else max(count, 3)
+    x0, n, shear = rack_phase(spec, layout, rack, count)
     p = math.pi * spec.transverse_module
     first = -(n // 2)
     lo = x0 + first * p - p / 2 + max(shear, 0.0)
@@ -51,23 +39,16 @@ def bar_ends(layout: Layout, rack: str, count: int | None = None) -> tuple[float
 
 def contacts(layout: Layout) -> list[tuple[Placement, str, Placement, str, float, float]]:
     """(rack instance, rack, pinion instance, pinion, f, e) for every pinion in mesh with a
-    rack: f the foot of its axis on the bar's local x, e its `contact_reach`."""
-    from gearlang.cad.layout.placement import in_mesh
-    from gearlang.model import BodyKind, MeshKind
-    out = []
-    for pair in layout.pairs:
-        if pair.kind is not MeshKind.RACK:
+    rack: f the foot of its axis on the bar's local x, e how far its path reaches either
+    side (gearlang.cad.layout.phases.contact_reach)."""
+    from gearlang.cad.layout.phases import rack_contacts
+    from gearlang.model import BodyKind
+    out: list[tuple[Placement, str, Placement, str, float, float]] = []
+    for pr in layout.bodies.values():
+        if pr.kind is not BodyKind.RACK:
             continue
-        rack, pinion = ((pair.a, pair.b) if layout.train.gears[pair.a].kind.value == "rack"
-                        else (pair.b, pair.a))
-        e = contact_reach(layout, pair, pinion, rack)
-        for pr in layout.bodies.values():
-            if rack not in pr.gears or pr.kind is not BodyKind.RACK:
-                continue
-            c, s = math.cos(pr.rack_turn), math.sin(pr.rack_turn)
-            for pg in layout.bodies.values():
-                if pinion in pg.gears and in_mesh(pr, pg, pair):
-                    out.append((pr, rack, pg, pinion, (pg.x - pr.x) * c + (pg.y - pr.y) * s, e))
+        for rack in pr.gears:
+            out.extend((pr, rack, pg, pinion, f, e) for pg, pinion, f, e in rack_contacts(layout, pr, rack))
     return out
 
 

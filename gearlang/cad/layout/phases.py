@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 from gearlang.cad.layout.bevel import contact_angles, phase_errors
-from gearlang.cad.layout.placement import Layout, PairFigures, Placement, in_mesh, pitch_fraction
+from gearlang.cad.layout.placement import Layout, PairFigures, Placement, base_of, in_mesh, pitch_fraction
 from gearlang.cad.layout.worm import worm_mate_phase
 from gearlang.cad.spec import GearSpec
 from gearlang.model import GearKind, MeshKind
@@ -120,27 +120,75 @@ def assembly_condition(layout: Layout) -> list[tuple[str, float]]:
     return out + phase_errors(layout)
 
 
-def rack_phase(spec: GearSpec, layout: object, name: str) -> tuple[float, int, float]:
+def rack_phase(spec: GearSpec, layout: object, name: str, count: int | None = None) -> tuple[float, int, float]:
     """(x0, teeth, shear) of a rack (gearlang.cad.profiles.rack's frame): x0 with
     u_gear - u_rack = 1/2 on the contact line (the gear's direction rack_turn - pi/2, its
-    -y for a rack below it), measured from the foot of the gear's axis on the bar's local
-    x (0 for a rack the layout placed; an `at` may put it elsewhere) and moved along x by
-    dz tan(beta) for a bar dz above the gear's bottom face (a rack on a plane of its own);
-    the teeth, at least 3; the shear over the face, b tan(beta) of the mate (the solid and
-    the flat export both use it)."""
+    -y for a rack below it), moved along x by dz tan(beta) for a bar dz above the gear's
+    bottom face (a rack on a plane of its own); the teeth, at least 3 (`count` instead of
+    its own); the shear over the face, b tan(beta) of the mate (the solid and the flat
+    export both use it). A rack without `at` (the layout's to place) is moved by whole
+    pitches so that its bar, whose ends hold at every height of its face, is centred on
+    the span its pinions' paths of contact need (`contact_span`): to the nearest pitch,
+    ties to the lower x, so the fewest teeth that can carry that span do."""
     train = layout.train  # type: ignore[attr-defined]
+    n = max(spec.teeth if count is None else count, 3)
     for mesh in train.meshes:
         if name in (mesh.a, mesh.b):
             mate = mesh.b if mesh.a == name else mesh.a
             break
     else:
-        return 0.0, max(spec.teeth, 3), 0.0
+        return 0.0, n, 0.0
     ms = layout.specs[mate]  # type: ignore[attr-defined]
     pg = next(p for p in layout.bodies.values() if mate in p.gears)  # type: ignore[attr-defined]
     pr = next(p for p in layout.bodies.values() if name in p.gears)  # type: ignore[attr-defined]
     x0 = rack_offset(layout, pr, name, pg, mate, pg.phase[mate])  # type: ignore[arg-type]
     shear = spec.face_width * math.tan(ms.helix)
-    return x0, max(spec.teeth, 3), shear
+    span = contact_span(layout, pr, name)  # type: ignore[arg-type]
+    if span is not None and base_of(train, pr.body)[1] is None:
+        pitch = math.pi * spec.transverse_module
+        # the held ends of n teeth from x0: x0 - (n // 2 + 1/2) p + max(shear, 0) and
+        # x0 + (n - 1 - n // 2 + 1/2) p + min(shear, 0); their middle:
+        middle = x0 + (n - 1 - 2 * (n // 2)) * pitch / 2 + shear / 2
+        x0 += math.ceil(((span[0] + span[1]) / 2 - middle) / pitch - 0.5 - 1e-9) * pitch
+    return x0, n, shear
+
+
+def contact_reach(layout: Layout, pair: PairFigures, pinion: str, rack: str) -> float:
+    """e (mm): how far along the bar, either side of the pitch point, the pinion's path of
+    contact on the rack reaches: to the pinion's tip circle, g_f = sqrt(r_a^2 - r_b^2) -
+    r sin(a_t), and to the rack's tip line, g_a = (r - a + h_a) / sin(a_t) (a: axis to
+    pitch line), e = max(g_f, g_a) cos(a_t) (gearlang.cad.checks.racks)."""
+    sp, sr = layout.specs[pinion], layout.specs[rack]
+    alpha = sp.transverse_pressure_angle
+    r, rb = sp.pitch_radius, sp.base_radius
+    g_f = math.sqrt(max(sp.tip_radius ** 2 - rb ** 2, 0.0)) - r * math.sin(alpha)
+    g_a = (r - pair.center_distance + sr.addendum * sr.module) / math.sin(alpha)
+    return max(g_f, g_a, 0.0) * math.cos(alpha)
+
+
+def rack_contacts(layout: Layout, pr: Placement, rack: str) -> list[tuple[Placement, str, float, float]]:
+    """(pinion instance, pinion, f, e) for every pinion in mesh with rack instance `pr`:
+    f the foot of its axis on the bar's local x, e its `contact_reach`."""
+    out = []
+    c, s = math.cos(pr.rack_turn), math.sin(pr.rack_turn)
+    for pair in layout.pairs:
+        if pair.kind is not MeshKind.RACK or rack not in (pair.a, pair.b):
+            continue
+        pinion = pair.b if pair.a == rack else pair.a
+        e = contact_reach(layout, pair, pinion, rack)
+        for pg in layout.bodies.values():
+            if pinion in pg.gears and in_mesh(pr, pg, pair):
+                out.append((pg, pinion, (pg.x - pr.x) * c + (pg.y - pr.y) * s, e))
+    return out
+
+
+def contact_span(layout: Layout, pr: Placement, rack: str) -> tuple[float, float] | None:
+    """(lo, hi) on the bar's local x that the paths of contact of all its pinions span at
+    input angle 0 (min f - e, max f + e), or None for a rack in mesh with none."""
+    found = rack_contacts(layout, pr, rack)
+    if not found:
+        return None
+    return min(f - e for _, _, f, e in found), max(f + e for _, _, f, e in found)
 
 
 def _foot(layout: Layout, pr: Placement, rack: str, pg: Placement, gear: str) -> tuple[float, float]:
