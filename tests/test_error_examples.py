@@ -25,7 +25,7 @@ BY_COMMAND = {"search": {"nothing-to-search", "objective-unavailable", "param-wi
                          "search-too-large"},
               "states": {"no-shift-elements"}}
 """Codes another command makes; the rest are `check`'s, and `cad-*` are `codegen`'s."""
-OPTIONS = {"cad-too-large": ["--limit", "cad_faces=100"]}
+OPTIONS = {"cad-too-large": ["--limit", "cad_faces=100"], "cad-pose-outside-travel": ["--at", "100deg"]}
 """The options a section's text says its example runs with."""
 NOT_RUN = {"symbolic-timeout": "its example runs out of 0.05 s of CPU: a clock, which no test reads "
                                "(tests/test_symbolic_limit.py drives the budget by a counter)",

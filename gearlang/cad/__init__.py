@@ -40,7 +40,7 @@ def build(model: Any, train: str | None = None, at: float = 0.0, show: bool = Tr
     if problems:
         raise GearlangError(problems)
     layout = prepare(model, chosen)
-    refused = [d for d in layout_diagnostics(layout) if d.severity.value == "error"]
+    refused = [d for d in layout_diagnostics(layout, at) if d.severity.value == "error"]
     if refused:
         raise GearlangError(refused)
     assembly = to_compound(build_parts(layout, at), chosen.name)

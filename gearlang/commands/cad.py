@@ -329,7 +329,7 @@ def _refused_or_prepared(args: argparse.Namespace, model: Model, train: Train):
     from gearlang.cad.checks.refusals import layout_diagnostics
     from gearlang.cad.layout.build import prepare
     layout = prepare(model, train, getattr(args, "state", None))
-    problems = layout_diagnostics(layout)
+    problems = layout_diagnostics(layout, parse_angle(getattr(args, "at", "0deg")) or 0.0)
     _render(problems, args)
     if any(d.severity.value == "error" for d in problems):
         return None

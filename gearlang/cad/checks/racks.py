@@ -115,6 +115,46 @@ def reach_diagnostics(layout: Layout) -> list[Diagnostic]:
     return out
 
 
+def pose_diagnostics(layout: Layout, at: float) -> list[Diagnostic]:
+    """`cad-pose-outside-travel` for each bar that the pose at input angle `at` (rad) slides
+    off the path of contact of one of its pinions (`at` outside the racks' `travel`), on
+    that mesh, its help a pose within the travel and the fewest teeth whose bar (laid out as
+    its own is) carries every pinion of that rack at `at`."""
+    from gearlang.model import MeshKind
+    low, high = travel(layout)
+    if low - 1e-12 <= at <= high + 1e-12:
+        return []
+    found = contacts(layout)
+    out: list[Diagnostic] = []
+    done: set[str] = set()
+    for pr, rack, pg, pinion, f, e in found:
+        k = rate(pr)
+        lo, hi = bar_ends(layout, rack)
+        s = k * at   # the bar's slide along its own x
+        if pr.name in done or abs(k) < 1e-12 or lo + s <= f - e + 1e-9 and hi + s >= f + e - 1e-9:
+            continue
+        done.add(pr.name)
+        mine = [(ff, ee) for q, r, _, _, ff, ee in found if q is pr and r == rack]
+        need = (min(ff - ee for ff, ee in mine) - s, max(ff + ee for ff, ee in mine) - s)
+        teeth = teeth_to_reach(layout, rack, need)
+        mesh = next(m for m in layout.train.meshes if m.kind is MeshKind.RACK and {m.a, m.b} == {rack, pinion})
+        gear = layout.train.gears[rack]
+        lo_deg, hi_deg = math.degrees(low), math.degrees(high)
+        inside = math.trunc(min(max(math.degrees(at), lo_deg), hi_deg))   # 0 is always inside
+        out.append(error(
+            "cad-pose-outside-travel",
+            f"at input angle {math.degrees(at):.4g} deg the bar of `{rack}` has slid {s:+.4g} mm, off the "
+            f"path of contact of `{pg.name}` (the bar {lo + s:.4g} to {hi + s:.4g} mm, the path "
+            f"{f - e:.4g} to {f + e:.4g} mm along it)",
+            mesh.span, label="this mesh would be posed off the end of the bar",
+            labels=(Label(gear.attribute_spans.get("teeth", gear.span), f"`{rack}`'s length"),),
+            notes=(f"the racks' travel, where every rack keeps every pinion's path of contact on its "
+                   f"teeth, is {lo_deg:.4g} to {hi_deg:.4g} deg of the input",),
+            help=f"pose it within the travel (`--at {inside}deg`), or give the rack {teeth} teeth, "
+                 f"enough at {math.degrees(at):.4g} deg: `rack {rack.split('.')[-1]} (teeth = {teeth})`"))
+    return out
+
+
 Box = tuple[float, float, float, float, float, float, float, float]   # cx, cy, c, s, hx, hy, z0, z1
 TOLERANCE = 1e-6   # mm
 

@@ -4,7 +4,7 @@ All cheap, in this order: the analysis' geometry errors (a jammed or interfering
 not built); the CAD room's own prechecks on the exact tooth points: profiles and meshes
 (gearlang.cad.checks.precheck), noncircular outlines (here), the deformed harmonic mesh
 (checks.harmonic); the bevel placements (checks.bevel); rack bars too short for their
-pinions (checks.racks); bodies that share a face plane
+pinions, or posed off them (checks.racks); bodies that share a face plane
 without meshing (checks.clearance); and the budget (`cad_faces`, `cad_seconds` of
 gearlang.limits). A build that starts is then expected to give valid solids and clean
 meshes; `--check` confirms it with OCCT (checks.meshes). No OCP import here.
@@ -20,7 +20,7 @@ from gearlang.cad.checks.bevel import bevel_diagnostics
 from gearlang.cad.checks.clearance import clearance_diagnostics
 from gearlang.cad.checks.harmonic import wave_diagnostics
 from gearlang.cad.checks.precheck import POSES, mesh_overlaps, profile_problems
-from gearlang.cad.checks.racks import reach_diagnostics
+from gearlang.cad.checks.racks import pose_diagnostics, reach_diagnostics
 from gearlang.cad.layout.placement import Layout
 from gearlang.cad.profiles.noncircular import crossing, dense_outline
 from gearlang.diagnostics import Diagnostic, Label, error
@@ -43,8 +43,9 @@ def _mesh(layout: Layout, a: str, b: str) -> Mesh | None:
     return next((m for m in layout.train.meshes if {m.a, m.b} == {a, b}), None)
 
 
-def layout_diagnostics(layout: Layout) -> list[Diagnostic]:
-    """Every reason not to build `layout`, before any geometry: errors refuse the build."""
+def layout_diagnostics(layout: Layout, at: float = 0.0) -> list[Diagnostic]:
+    """Every reason not to build `layout` posed at input angle `at` (rad), before any
+    geometry: errors refuse the build."""
     out: list[Diagnostic] = []
     analysis = layout.analysis
     if analysis is not None:
@@ -86,7 +87,8 @@ def layout_diagnostics(layout: Layout) -> list[Diagnostic]:
             help="`gearlang analyze` shows the pair's backlash and interference checks; change "
                  "the profile shifts, the centre distance or the tooth counts"))
     out.extend(bevel_diagnostics(layout))
-    out.extend(reach_diagnostics(layout))
+    short = reach_diagnostics(layout)
+    out.extend(short or pose_diagnostics(layout, at))   # a pose off the racks' travel
     out.extend(clearance_diagnostics(layout))
     out.extend(budget_diagnostics(layout))
     return out
