@@ -103,3 +103,55 @@ def test_a_pose_outside_the_travel_is_refused(tmp_path, capsys, monkeypatch):
     err = capsys.readouterr().err
     assert "error[cad-pose-outside-travel]" in err and "slide.gear:12:5" in err
     assert "Traceback" not in err and not (tmp_path / "m.py").exists()
+
+
+PLANET = """train t {
+    module 2mm
+    face_width 10mm
+    ground frame
+    carrier arm
+    gear s1 (teeth = 20)
+    gear s2 (teeth = 18)
+    body planet {
+        gear p1 (teeth = 10)
+        gear p2 (teeth = 12)
+    }
+    rack r (teeth = 10)
+    revolute s1, s2, arm -> frame
+    revolute planet -> arm
+    prismatic r -> frame
+    mesh s1 -- p1
+    mesh p2 -- s2
+    mesh s1 -- r
+    analyze { input s1  held s2  output arm }
+}
+"""
+
+
+def test_a_planets_disc_is_judged_round_its_orbit():
+    """A bar below sun s1 (20 teeth, as p above), planet p1 (10 teeth, r_a = 12 mm) on arm at
+    a = 30 mm, the arm driven by s1 against the held s2 through p2 (12) on 18: relative to the
+    arm s2 turns (20/10)(12/18) = 4/3 of s1, so -w_c = 4/3 (w_s1 - w_c), w_c = 4 w_s1. At rest
+    p1 sits at (30, 0): its disc stops at y = -12, 6 mm above the bar (band -28.5 .. -18), and
+    the old check, the disc held there while the bar slid, passed it. Round its orbit, at 4
+    theta, the planet's centre enters the bar (y = 30 sin(4 theta) in the band while x lies
+    on the slid bar): depth r_a = 12 mm. By numpy over the travel (-+74.26 deg), the disc's
+    reach into the bar's rectangle, slid 20 theta, its ends -5 p .. 5 p."""
+    from gearlang.cad.checks.clearance import clearance_diagnostics
+    layout = _layout(PLANET)
+    assert layout.bodies["arm"].ratio == pytest.approx(4.0)
+    assert (layout.bodies["planet"].x, layout.bodies["planet"].y) == pytest.approx((30.0, 0.0))
+    lo, hi = _travel(10)
+    theta = np.linspace(lo, hi, 200001)
+    cx, cy = 30 * np.cos(4 * theta), 30 * np.sin(4 * theta)
+    x0, x1 = _bar(10)[0] + RATE * theta, _bar(10)[1] + RATE * theta
+    gap = np.hypot(np.maximum(np.maximum(x0 - cx, cx - x1), 0), np.maximum(np.maximum(BAND[0] - cy, cy - BAND[1]), 0))
+    depth = 12 - gap
+    assert 12 - math.hypot(0, 0 - BAND[1]) < 0          # at rest: clear
+    assert depth.max() == pytest.approx(12.0, abs=1e-9)
+    found = [d for d in clearance_diagnostics(layout) if "`p1`" in d.message]
+    assert [d.code for d in found] == ["cad-body-interference"]
+    assert float(found[0].message.split("by ")[1].split(" mm")[0]) == pytest.approx(depth.max(), abs=1e-3)
+    at = math.radians(float(found[0].notes[0].split("input angle ")[1].split(" deg")[0]))
+    k = int(np.argmin(abs(theta - at)))
+    assert depth[k] == pytest.approx(12.0, abs=0.05)     # the note's angle is where it is deepest

@@ -13,7 +13,8 @@ bar's rectangle (the basic-rack outline's extent, turned and placed as laid out)
 along its length over the racks' travel (gearlang.cad.checks.racks: every input angle at
 which each pinion's path of contact stays on its bar): compared with every other rack's
 (separating axes) and with the tip discs of the external gears it does not mesh, where the
-two come nearest (`rack_clearances`). No OCP import here.
+two come nearest (`rack_clearances`; a planet's disc round its orbit, `orbit_deepest`).
+No OCP import here.
 """
 
 from __future__ import annotations

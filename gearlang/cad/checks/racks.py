@@ -214,13 +214,47 @@ def _moved(box: Box, d: tuple[float, float], theta: float) -> Box:
     return (box[0] + d[0] * theta, box[1] + d[1] * theta) + box[2:]
 
 
+def orbit_deepest(layout: Layout, box: Box, d: tuple[float, float], span: tuple[float, float],
+                  name: str, radius: float) -> tuple[float, float]:
+    """(depth, input angle): how far the disc of `radius` about the axis of instance `name`,
+    a planet carried round its carrier (Layout.axis_at), reaches into `box` moving by
+    d theta, where it reaches deepest within `span`: sampled at least every degree of the
+    orbit and every half millimetre of the bar's slide (at most 20000 steps), then refined
+    by golden section between the best sample's neighbours."""
+    placement = layout.bodies[name]
+
+    def depth(theta: float) -> float:
+        x, y = layout.axis_at(placement, theta)
+        return disc_depth(_moved(box, d, theta), x, y, radius)
+    width = span[1] - span[0]
+    if width <= 1e-12:
+        return depth(span[0]), span[0]
+    turn = abs(layout.bodies[placement.carrier].ratio) if placement.carrier is not None else 0.0
+    steps = min(20000, max(16, math.ceil(width * turn / math.radians(1.0)),
+                           math.ceil(width * math.hypot(*d) / 0.5)))
+    thetas = [span[0] + width * k / steps for k in range(steps + 1)]
+    depths = [depth(t) for t in thetas]
+    best = max(range(len(thetas)), key=depths.__getitem__)
+    lo, hi = thetas[max(best - 1, 0)], thetas[min(best + 1, steps)]
+    ratio = (math.sqrt(5) - 1) / 2
+    for _ in range(60):
+        m1, m2 = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+        if depth(m1) >= depth(m2):
+            hi = m2
+        else:
+            lo = m1
+    refined = (lo + hi) / 2
+    return max((depths[best], thetas[best]), (depth(refined), refined))
+
+
 def rack_clearances(layout: Layout, meshing: set, others: list[tuple[str, str, float, float, float, float]],
                     outer: dict[str, float]) -> dict[frozenset, tuple[str, str, float, float]]:
     """(instance, instance, depth, input angle) for each two racks of different bodies
     whose bars overlap on overlapping face heights, and each rack and external gear in no
     mesh with it whose tip disc (radius `outer`) reaches into its bar: each at the input
     angle of the racks' `travel` where the two come nearest (the bars slide along their
-    length, the gears' discs stay), so the bars clear over their whole travel."""
+    length, the gears' discs stay; a planet's disc goes round its orbit, `orbit_deepest`),
+    so the bars clear over their whole travel."""
     found: dict[frozenset, tuple[str, str, float, float]] = {}
     span = travel(layout)
     boxes = rack_boxes(layout)
@@ -232,6 +266,10 @@ def rack_clearances(layout: Layout, meshing: set, others: list[tuple[str, str, f
             mates.append((pb, b, box_depth(_moved(box, d, theta), other), other[6:], theta))
         for pb, b, xb, yb, z0, z1 in others:
             if frozenset((a, b)) in meshing:
+                continue
+            if layout.bodies[pb].carrier is not None:   # a planet: round its orbit
+                depth, theta = orbit_deepest(layout, box, va, span, pb, outer[b])
+                mates.append((pb, b, depth, (z0, z1), theta))
                 continue
             theta = closest(span, (xb - box[0], yb - box[1]), va)
             mates.append((pb, b, disc_depth(_moved(box, va, theta), xb, yb, outer[b]), (z0, z1), theta))

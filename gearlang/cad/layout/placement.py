@@ -94,18 +94,23 @@ class Layout:
         rotation the fixed `rack_turn` of its bar."""
         out = {}
         for p in self.bodies.values():
-            x, y = p.x, p.y
-            if p.carrier is not None:
-                c = self.bodies[p.carrier]
-                orbit = p.orbit_angle + c.ratio * angle
-                x = c.x + p.orbit_radius * math.cos(orbit)
-                y = c.y + p.orbit_radius * math.sin(orbit)
+            x, y = self.axis_at(p, angle)
             if p.kind is BodyKind.RACK:
                 travel = p.ratio * MM * angle
                 out[p.name] = (x + travel * math.cos(p.slide), y + travel * math.sin(p.slide), p.rack_turn)
             else:
                 out[p.name] = (x, y, p.ratio * angle if p.turn is None else p.turn(angle))
         return out
+
+
+    def axis_at(self, p: Placement, angle: float) -> tuple[float, float]:
+        """Where body instance `p`'s axis is at input angle `angle` (rad): a planet's carried
+        round its carrier's axis by the carrier's turn, any other where it was placed."""
+        if p.carrier is None:
+            return p.x, p.y
+        c = self.bodies[p.carrier]
+        orbit = p.orbit_angle + c.ratio * angle
+        return c.x + p.orbit_radius * math.cos(orbit), c.y + p.orbit_radius * math.sin(orbit)
 
 
 def carrier_bodies(train: Train) -> set[str]:
