@@ -155,3 +155,62 @@ def test_a_planets_disc_is_judged_round_its_orbit():
     at = math.radians(float(found[0].notes[0].split("input angle ")[1].split(" deg")[0]))
     k = int(np.argmin(abs(theta - at)))
     assert depth[k] == pytest.approx(12.0, abs=0.05)     # the note's angle is where it is deepest
+
+
+def _slid_reach(n: int, centre: tuple[float, float], radius: float) -> float:
+    """By numpy: the deepest a disc about a fixed `centre` reaches into the n-tooth bar below
+    p (its band, its ends slid 20 theta) over that bar's own travel."""
+    theta = np.linspace(*_travel(n), 200001)
+    x0, x1 = _bar(n)[0] + RATE * theta, _bar(n)[1] + RATE * theta
+    gap = np.hypot(np.maximum(np.maximum(x0 - centre[0], centre[0] - x1), 0),
+                   max(BAND[0] - centre[1], centre[1] - BAND[1], 0))
+    return float((radius - gap).max())
+
+
+def test_a_bar_that_slides_into_a_gear_is_told_the_teeth_that_clear_it():
+    """9 teeth below p and idler i (r_a = 22) at (40, 0) (tests/test_cad_rack_reach.py: 4 mm
+    deep at the end of the travel). Whatever its teeth, a bar centred on p's path (-+e) that
+    keeps the path on its teeth slides its far end out to L - e (L = n p its length); the
+    idler's disc meets the bar's top y = -18 for x > 40 - sqrt(22^2 - 18^2) = 27.35 mm, so the
+    bar clears while n p - e <= 27.35: n <= (27.35 + 5.495) / p = 5.23, 5 teeth (the most
+    below 9; 3 to 5 all carry p). numpy over each bar's own travel agrees: 5 clears, 6 does
+    not. The old help named no tooth count."""
+    from gearlang.cad.checks.clearance import clearance_diagnostics
+    edge = 40 - math.sqrt(22 ** 2 - 18 ** 2)
+    teeth = math.floor((edge + E) / P)
+    assert teeth == 5
+    assert _slid_reach(5, (40, 0), 22) < 0 < _slid_reach(6, (40, 0), 22)
+    assert all(_slid_reach(n, (40, 0), 22) > 0 for n in range(6, 10))
+    text = SLIDE.replace("TEETH", "9").replace("AT", "40mm, 0mm")
+    [found] = clearance_diagnostics(_layout(text))
+    assert found.code == "cad-body-interference"
+    assert f"`rack r (teeth = {teeth})`" in found.help
+    fixed = text.replace("rack r (teeth = 9)", found.help.split("`")[-2])
+    assert not compile_text(fixed, "t.gear").diagnostics.has_errors
+    assert clearance_diagnostics(_layout(fixed)) == []                   # re-checked
+
+
+def test_a_planet_round_its_orbit_is_told_the_teeth_that_clear_it():
+    """The planet case above: 3 teeth (-2 p .. p, the tie's lower) keep s1's path on the bar
+    for theta in [(e - p) / 20, (2 p - e) / 20] = [-2.26, 20.26] deg, so p1 goes round from
+    -9.0 to 81.0 deg of its orbit: its centre's y = 30 sin(4 theta) >= -4.70 and its disc
+    stops 16.7 mm down, above the bar's top (-18). numpy over the orbit agrees; 4 teeth
+    (-2 p .. 2 p) keep it to -+20.26 deg, the planet going to -81.0 deg, 29.6 mm down: its
+    disc reaches into the bar."""
+    from gearlang.cad.checks.clearance import clearance_diagnostics
+
+    def reach(n: int) -> float:
+        theta = np.linspace(*_travel(n), 200001)
+        cx, cy = 30 * np.cos(4 * theta), 30 * np.sin(4 * theta)
+        x0, x1 = _bar(n)[0] + RATE * theta, _bar(n)[1] + RATE * theta
+        gap = np.hypot(np.maximum(np.maximum(x0 - cx, cx - x1), 0),
+                       np.maximum(np.maximum(BAND[0] - cy, cy - BAND[1]), 0))
+        return float((12 - gap).max())
+    assert _bar(3) == pytest.approx((-2 * P, P)) and _bar(4) == pytest.approx((-2 * P, 2 * P))
+    assert math.degrees(_travel(3)[0]) == pytest.approx(-2.26, abs=0.01)
+    assert math.degrees(_travel(4)[0]) == pytest.approx(-20.26, abs=0.01)
+    assert reach(3) < 0 < reach(4)
+    [found] = [d for d in clearance_diagnostics(_layout(PLANET)) if "`p1`" in d.message]
+    assert "`rack r (teeth = 3)`" in found.help
+    fixed = PLANET.replace("rack r (teeth = 10)", "rack r (teeth = 3)")
+    assert [d for d in clearance_diagnostics(_layout(fixed)) if "`p1`" in d.message] == []

@@ -182,10 +182,14 @@ SECTIONS = re.findall(r"^## `([a-z0-9-]+)`\n\n(?:(?!^## ).)*?```gear\n(.*?)```",
                       re.S | re.M)
 
 
+POSES = {"cad-pose-outside-travel": 100.0}   # the `--at` (deg) a section's text runs with
+
+
 @pytest.mark.parametrize("code, snippet", SECTIONS, ids=[s[0] for s in SECTIONS])
 def test_every_cad_doc_snippet_raises_its_code(code, snippet):
     """Each section of docs/errors/cad.md: its snippet, refused before geometry, has its code
-    (cad-too-large under the lowered limit its text names)."""
+    (cad-too-large under the lowered limit its text names, cad-pose-outside-travel at its
+    `--at`)."""
     from gearlang.cad.layout.mapping import cad_diagnostics
     compilation = compile_text(snippet, "t.gear")
     assert not compilation.diagnostics.has_errors
@@ -193,7 +197,8 @@ def test_every_cad_doc_snippet_raises_its_code(code, snippet):
     found = {d.code for d in cad_diagnostics(train)}
     if not any(d.severity.value == "error" for d in cad_diagnostics(train)):
         with using(Limits(cad_faces=100)):
-            found |= {d.code for d in layout_diagnostics(prepare(compilation.model, train))}
+            found |= {d.code for d in layout_diagnostics(prepare(compilation.model, train),
+                                                         math.radians(POSES.get(code, 0.0)))}
     assert code in found, found
 
 

@@ -107,7 +107,8 @@ def clearance_diagnostics(layout: Layout) -> list[Diagnostic]:
     items = _instances(layout)
     found: dict[frozenset, tuple[str, str, float]] = worm_clearances(layout, meshing)
     others = [item for item in items if not layout.specs[item[1]].internal]
-    racks = rack_clearances(layout, meshing, others, {item[1]: _outer(layout, item[1]) for item in others})
+    outer = {item[1]: _outer(layout, item[1]) for item in others}
+    racks = rack_clearances(layout, meshing, others, outer)
     found.update({key: value[:3] for key, value in racks.items()})
     for i, (pa, a, xa, ya, za0, za1) in enumerate(items):
         for pb, b, xb, yb, zb0, zb1 in items[i + 1:]:
@@ -143,17 +144,26 @@ def clearance_diagnostics(layout: Layout) -> list[Diagnostic]:
             f"`{a}` and `{b}` do not mesh but {where} by {depth:.4g} mm (`{pa}`, `{pb}`)", gears[a].span,
             labels=(Label(gears[b].span, f"`{b}` declared here"),),
             notes=(_travel_note(layout, theta),) if key in racks and abs(theta) > 1e-9 else (),
-            help=_rack_help(layout, key) if key in racks else
+            help=_rack_help(layout, key, (meshing, others, outer)) if key in racks else
             "the CAD layout puts gears in mesh on one face plane; change the tooth counts "
             "so the tip circles clear, or give one gear its own body on a separate plane"))
     return out
 
 
-def _rack_help(layout: Layout, key: frozenset) -> str:
-    """The cure for a rack in the way: leave its `at` out, and the layout gives it a slot of
-    its own at its pinion (gearlang.cad.layout.axes.rack_slots)."""
-    from gearlang.model import JointKind
+def _rack_help(layout: Layout, key: frozenset, compared: tuple) -> str:
+    """The cure for a rack in the way: the most teeth, fewer than its own, whose bar clears
+    over its travel (`teeth_that_clear`, re-checked); else leave its `at` out, and the
+    layout gives it a slot of its own at its pinion (gearlang.cad.layout.axes.rack_slots)."""
+    from gearlang.cad.checks.racks import teeth_that_clear
+    from gearlang.model import GearKind, JointKind
     train = layout.train
+    for rack in sorted(g for g in key if train.gears[g].kind is GearKind.RACK):
+        teeth = teeth_that_clear(layout, rack, *compared)
+        if teeth is not None:
+            other = next(iter(key - {rack}), rack)
+            return (f"give `{rack}` {teeth} teeth: a bar that short still carries its pinions, and over "
+                    f"its travel, which shortens with it, clears `{other}`: "
+                    f"`rack {rack.split('.')[-1]} (teeth = {teeth})`")
     stated = [j for j in train.joints if j.kind is JointKind.PRISMATIC and j.position is not None
               and any(train.gears[g].body == j.body for g in key)]
     if stated:

@@ -280,3 +280,21 @@ def rack_clearances(layout: Layout, meshing: set, others: list[tuple[str, str, f
             if depth > TOLERANCE and (key not in found or depth > found[key][2]):
                 found[key] = (pa, pb, depth, theta)
     return found
+
+
+def teeth_that_clear(layout: Layout, rack: str, meshing: set, others: list[tuple[str, str, float, float, float, float]],
+                     outer: dict[str, float]) -> int | None:
+    """The most teeth, fewer than the rack's own, whose bar (laid out as this one is, and
+    its travel with it: a shorter bar slides less far) still carries every pinion of it and
+    clears every body `rack_clearances` compares it with over its whole travel, each count
+    re-checked so; None when no count down to the fewest that carry its pinions does. (A bar
+    that carries its pinions at n teeth carries them at n + 1: the search stops there.)"""
+    import dataclasses
+    spec = layout.specs[rack]
+    for n in range(spec.teeth - 1, 2, -1):
+        trial = dataclasses.replace(layout, specs={**layout.specs, rack: spec.with_(teeth=n)})
+        if reach_diagnostics(trial):
+            return None
+        if not any(rack in key for key in rack_clearances(trial, meshing, others, outer)):
+            return n
+    return None
