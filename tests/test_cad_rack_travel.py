@@ -214,3 +214,41 @@ def test_a_planet_round_its_orbit_is_told_the_teeth_that_clear_it():
     assert "`rack r (teeth = 3)`" in found.help
     fixed = PLANET.replace("rack r (teeth = 10)", "rack r (teeth = 3)")
     assert [d for d in clearance_diagnostics(_layout(fixed)) if "`p1`" in d.message] == []
+
+
+RIDING = """train t {
+    module 2mm
+    face_width 10mm
+    ground frame
+    carrier arm
+    gear s (teeth = 20)
+    gear p (teeth = 20)
+    ring q (teeth = 60)
+    rack r (teeth = 10)
+    revolute s, arm, q -> frame
+    revolute p -> arm
+    prismatic r -> arm
+    mesh s -- p
+    mesh p -- q
+    mesh p -- r
+    analyze { input s  HELD }
+}
+"""
+
+
+def test_a_rack_on_a_planet_is_refused_plainly():
+    """A rack meshing planet p (on arm, which turns at 20/80 = 1/4 of s with q held): the
+    layout slides the bar along a fixed line of the ground while p goes round, so neither
+    its reach nor its clearance could be judged; refused as `cad-unsupported-mesh` on `mesh
+    p -- r` (line 15), no other rack finding beside it (the old code built on, reporting a
+    clash of the bar with s at 87 deg of a travel computed as if p stood still). With the arm
+    held, p's axis stands: no refusal of the mesh."""
+    from gearlang.cad.checks.refusals import layout_diagnostics
+    layout = _layout(RIDING.replace("HELD", "held q"))
+    assert layout.bodies["arm"].ratio == pytest.approx(20 / 80)
+    found = [d for d in layout_diagnostics(layout) if d.severity.value == "error"]
+    assert [d.code for d in found] == ["cad-unsupported-mesh"]
+    assert found[0].span.line == 15 and "`p` goes round `arm`" in found[0].message
+    assert "`prismatic r -> frame`" in found[0].help
+    still = _layout(RIDING.replace("HELD", "held arm"))
+    assert "cad-unsupported-mesh" not in {d.code for d in layout_diagnostics(still)}

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from gearlang.cad.checks.racks import rack_clearances
+from gearlang.cad.checks.racks import moving_rack_diagnostics, rack_clearances
 from gearlang.diagnostics import Diagnostic, Label, error
 
 if TYPE_CHECKING:
@@ -108,7 +108,8 @@ def clearance_diagnostics(layout: Layout) -> list[Diagnostic]:
     found: dict[frozenset, tuple[str, str, float]] = worm_clearances(layout, meshing)
     others = [item for item in items if not layout.specs[item[1]].internal]
     outer = {item[1]: _outer(layout, item[1]) for item in others}
-    racks = rack_clearances(layout, meshing, others, outer)
+    # a bar carried round is refused (checks.racks.moving_rack_diagnostics), not judged here
+    racks = {} if moving_rack_diagnostics(layout) else rack_clearances(layout, meshing, others, outer)
     found.update({key: value[:3] for key, value in racks.items()})
     for i, (pa, a, xa, ya, za0, za1) in enumerate(items):
         for pb, b, xb, yb, zb0, zb1 in items[i + 1:]:

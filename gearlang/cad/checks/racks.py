@@ -115,6 +115,40 @@ def reach_diagnostics(layout: Layout) -> list[Diagnostic]:
     return out
 
 
+def moving_rack_diagnostics(layout: Layout) -> list[Diagnostic]:
+    """`cad-unsupported-mesh` for a rack mesh the layout cannot pose: a pinion carried round
+    a turning carrier, or a rack whose prismatic joint is on a turning body. The layout slides
+    a bar along a fixed line of the ground, so such a bar would not follow its pinion, and
+    neither its reach, its travel nor its clearance could be judged."""
+    from gearlang.cad.layout.placement import base_of
+    from gearlang.model import MeshKind
+    train = layout.train
+    out: list[Diagnostic] = []
+    done: set[frozenset] = set()
+    for pr, rack, pg, pinion, _, _ in contacts(layout):
+        base = base_of(train, pr.body)[0]
+        riding = next((q for q in layout.bodies.values() if q.body == base and base != train.ground), None)
+        carried = layout.bodies[pg.carrier] if pg.carrier is not None else None
+        moving = [q for q in (riding, carried) if q is not None and abs(q.ratio) > 1e-12]
+        key = frozenset((rack, pinion))
+        if not moving or key in done:
+            continue
+        done.add(key)
+        mesh = next(m for m in train.meshes if m.kind is MeshKind.RACK and {m.a, m.b} == {rack, pinion})
+        why = (f"`{pinion}` goes round `{carried.body}`" if carried in moving and carried is not None
+               else f"`{rack}` slides on `{base}`, which turns")
+        out.append(error(
+            "cad-unsupported-mesh",
+            f"the CAD commands do not build a rack mesh whose pinion or bar is carried round "
+            f"(`{mesh.a} -- {mesh.b}`: {why})", mesh.span,
+            labels=tuple(Label(train.gears[n].span, f"`{n}` declared here") for n in (rack, pinion)),
+            notes=("the layout slides a bar along a fixed line of the ground beside a pinion on a "
+                   "fixed axis; its reach, travel and clearance are judged so",),
+            help=f"the analysis still covers it; the CAD commands build a rack on the ground "
+                 f"(`prismatic {rack.split('.')[-1]} -> {train.ground}`) meshing a pinion on a fixed axis"))
+    return out
+
+
 def pose_diagnostics(layout: Layout, at: float) -> list[Diagnostic]:
     """`cad-pose-outside-travel` for each bar that the pose at input angle `at` (rad) slides
     off the path of contact of one of its pinions (`at` outside the racks' `travel`), on

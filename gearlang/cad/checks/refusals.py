@@ -20,7 +20,7 @@ from gearlang.cad.checks.bevel import bevel_diagnostics
 from gearlang.cad.checks.clearance import clearance_diagnostics
 from gearlang.cad.checks.harmonic import wave_diagnostics
 from gearlang.cad.checks.precheck import POSES, mesh_overlaps, profile_problems
-from gearlang.cad.checks.racks import pose_diagnostics, reach_diagnostics
+from gearlang.cad.checks.racks import moving_rack_diagnostics, pose_diagnostics, reach_diagnostics
 from gearlang.cad.layout.placement import Layout
 from gearlang.cad.profiles.noncircular import crossing, dense_outline
 from gearlang.diagnostics import Diagnostic, Label, error
@@ -87,8 +87,8 @@ def layout_diagnostics(layout: Layout, at: float = 0.0) -> list[Diagnostic]:
             help="`gearlang analyze` shows the pair's backlash and interference checks; change "
                  "the profile shifts, the centre distance or the tooth counts"))
     out.extend(bevel_diagnostics(layout))
-    short = reach_diagnostics(layout)
-    out.extend(short or pose_diagnostics(layout, at))   # a pose off the racks' travel
+    # a bar carried round cannot be judged; one too short, or posed off its pinions
+    out.extend(moving_rack_diagnostics(layout) or reach_diagnostics(layout) or pose_diagnostics(layout, at))
     out.extend(clearance_diagnostics(layout))
     out.extend(budget_diagnostics(layout))
     return out
