@@ -24,24 +24,12 @@ if TYPE_CHECKING:
     from gearlang.cad.layout.placement import Layout, PairFigures, Placement
 
 
-def contact_reach(layout: Layout, pair: PairFigures, pinion: str, rack: str) -> float:
-    """e (mm): how far along the bar, either side of the pitch point, the pinion's path of
-    contact on the rack reaches (the module docstring)."""
-    sp, sr = layout.specs[pinion], layout.specs[rack]
-    alpha = sp.transverse_pressure_angle
-    r, rb = sp.pitch_radius, sp.base_radius
-    g_f = math.sqrt(max(sp.tip_radius ** 2 - rb ** 2, 0.0)) - r * math.sin(alpha)
-    g_a = (r - pair.center_distance + sr.addendum * sr.module) / math.sin(alpha)
-    return max(g_f, g_a, 0.0) * math.cos(alpha)
-
-
 def bar_ends(layout: Layout, rack: str, count: int | None = None) -> tuple[float, float]:
     """(lo, hi): the bar's ends on its local x that hold at every height of its face (a
     sheared bar's ends move by b tan(beta) up the face); `count` teeth instead of its own."""
     from gearlang.cad.layout.phases import rack_phase
     spec = layout.specs[rack]
-    x0, teeth, shear = rack_phase(spec, layout, rack)
-    n = teeth if count is None else max(count, 3)
+    x0, n, shear = rack_phase(spec, layout, rack, count)
     p = math.pi * spec.transverse_module
     first = -(n // 2)
     lo = x0 + first * p - p / 2 + max(shear, 0.0)
@@ -51,23 +39,16 @@ def bar_ends(layout: Layout, rack: str, count: int | None = None) -> tuple[float
 
 def contacts(layout: Layout) -> list[tuple[Placement, str, Placement, str, float, float]]:
     """(rack instance, rack, pinion instance, pinion, f, e) for every pinion in mesh with a
-    rack: f the foot of its axis on the bar's local x, e its `contact_reach`."""
-    from gearlang.cad.layout.placement import in_mesh
-    from gearlang.model import BodyKind, MeshKind
-    out = []
-    for pair in layout.pairs:
-        if pair.kind is not MeshKind.RACK:
+    rack: f the foot of its axis on the bar's local x, e how far its path reaches either
+    side (gearlang.cad.layout.phases.contact_reach)."""
+    from gearlang.cad.layout.phases import rack_contacts
+    from gearlang.model import BodyKind
+    out: list[tuple[Placement, str, Placement, str, float, float]] = []
+    for pr in layout.bodies.values():
+        if pr.kind is not BodyKind.RACK:
             continue
-        rack, pinion = ((pair.a, pair.b) if layout.train.gears[pair.a].kind.value == "rack"
-                        else (pair.b, pair.a))
-        e = contact_reach(layout, pair, pinion, rack)
-        for pr in layout.bodies.values():
-            if rack not in pr.gears or pr.kind is not BodyKind.RACK:
-                continue
-            c, s = math.cos(pr.rack_turn), math.sin(pr.rack_turn)
-            for pg in layout.bodies.values():
-                if pinion in pg.gears and in_mesh(pr, pg, pair):
-                    out.append((pr, rack, pg, pinion, (pg.x - pr.x) * c + (pg.y - pr.y) * s, e))
+        for rack in pr.gears:
+            out.extend((pr, rack, pg, pinion, f, e) for pg, pinion, f, e in rack_contacts(layout, pr, rack))
     return out
 
 
@@ -134,6 +115,80 @@ def reach_diagnostics(layout: Layout) -> list[Diagnostic]:
     return out
 
 
+def moving_rack_diagnostics(layout: Layout) -> list[Diagnostic]:
+    """`cad-unsupported-mesh` for a rack mesh the layout cannot pose: a pinion carried round
+    a turning carrier, or a rack whose prismatic joint is on a turning body. The layout slides
+    a bar along a fixed line of the ground, so such a bar would not follow its pinion, and
+    neither its reach, its travel nor its clearance could be judged."""
+    from gearlang.cad.layout.placement import base_of
+    from gearlang.model import MeshKind
+    train = layout.train
+    out: list[Diagnostic] = []
+    done: set[frozenset] = set()
+    for pr, rack, pg, pinion, _, _ in contacts(layout):
+        base = base_of(train, pr.body)[0]
+        riding = next((q for q in layout.bodies.values() if q.body == base and base != train.ground), None)
+        carried = layout.bodies[pg.carrier] if pg.carrier is not None else None
+        moving = [q for q in (riding, carried) if q is not None and abs(q.ratio) > 1e-12]
+        key = frozenset((rack, pinion))
+        if not moving or key in done:
+            continue
+        done.add(key)
+        mesh = next(m for m in train.meshes if m.kind is MeshKind.RACK and {m.a, m.b} == {rack, pinion})
+        why = (f"`{pinion}` goes round `{carried.body}`" if carried in moving and carried is not None
+               else f"`{rack}` slides on `{base}`, which turns")
+        out.append(error(
+            "cad-unsupported-mesh",
+            f"the CAD commands do not build a rack mesh whose pinion or bar is carried round "
+            f"(`{mesh.a} -- {mesh.b}`: {why})", mesh.span,
+            labels=tuple(Label(train.gears[n].span, f"`{n}` declared here") for n in (rack, pinion)),
+            notes=("the layout slides a bar along a fixed line of the ground beside a pinion on a "
+                   "fixed axis; its reach, travel and clearance are judged so",),
+            help=f"the analysis still covers it; the CAD commands build a rack on the ground "
+                 f"(`prismatic {rack.split('.')[-1]} -> {train.ground}`) meshing a pinion on a fixed axis"))
+    return out
+
+
+def pose_diagnostics(layout: Layout, at: float) -> list[Diagnostic]:
+    """`cad-pose-outside-travel` for each bar that the pose at input angle `at` (rad) slides
+    off the path of contact of one of its pinions (`at` outside the racks' `travel`), on
+    that mesh, its help a pose within the travel and the fewest teeth whose bar (laid out as
+    its own is) carries every pinion of that rack at `at`."""
+    from gearlang.model import MeshKind
+    low, high = travel(layout)
+    if low - 1e-12 <= at <= high + 1e-12:
+        return []
+    found = contacts(layout)
+    out: list[Diagnostic] = []
+    done: set[str] = set()
+    for pr, rack, pg, pinion, f, e in found:
+        k = rate(pr)
+        lo, hi = bar_ends(layout, rack)
+        s = k * at   # the bar's slide along its own x
+        if pr.name in done or abs(k) < 1e-12 or lo + s <= f - e + 1e-9 and hi + s >= f + e - 1e-9:
+            continue
+        done.add(pr.name)
+        mine = [(ff, ee) for q, r, _, _, ff, ee in found if q is pr and r == rack]
+        need = (min(ff - ee for ff, ee in mine) - s, max(ff + ee for ff, ee in mine) - s)
+        teeth = teeth_to_reach(layout, rack, need)
+        mesh = next(m for m in layout.train.meshes if m.kind is MeshKind.RACK and {m.a, m.b} == {rack, pinion})
+        gear = layout.train.gears[rack]
+        lo_deg, hi_deg = math.degrees(low), math.degrees(high)
+        inside = math.trunc(min(max(math.degrees(at), lo_deg), hi_deg))   # 0 is always inside
+        out.append(error(
+            "cad-pose-outside-travel",
+            f"at input angle {math.degrees(at):.4g} deg the bar of `{rack}` has slid {s:+.4g} mm, off the "
+            f"path of contact of `{pg.name}` (the bar {lo + s:.4g} to {hi + s:.4g} mm, the path "
+            f"{f - e:.4g} to {f + e:.4g} mm along it)",
+            mesh.span, label="this mesh would be posed off the end of the bar",
+            labels=(Label(gear.attribute_spans.get("teeth", gear.span), f"`{rack}`'s length"),),
+            notes=(f"the racks' travel, where every rack keeps every pinion's path of contact on its "
+                   f"teeth, is {lo_deg:.4g} to {hi_deg:.4g} deg of the input",),
+            help=f"pose it within the travel (`--at {inside}deg`), or give the rack {teeth} teeth, "
+                 f"enough at {math.degrees(at):.4g} deg: `rack {rack.split('.')[-1]} (teeth = {teeth})`"))
+    return out
+
+
 Box = tuple[float, float, float, float, float, float, float, float]   # cx, cy, c, s, hx, hy, z0, z1
 TOLERANCE = 1e-6   # mm
 
@@ -193,13 +248,47 @@ def _moved(box: Box, d: tuple[float, float], theta: float) -> Box:
     return (box[0] + d[0] * theta, box[1] + d[1] * theta) + box[2:]
 
 
+def orbit_deepest(layout: Layout, box: Box, d: tuple[float, float], span: tuple[float, float],
+                  name: str, radius: float) -> tuple[float, float]:
+    """(depth, input angle): how far the disc of `radius` about the axis of instance `name`,
+    a planet carried round its carrier (Layout.axis_at), reaches into `box` moving by
+    d theta, where it reaches deepest within `span`: sampled at least every degree of the
+    orbit and every half millimetre of the bar's slide (at most 20000 steps), then refined
+    by golden section between the best sample's neighbours."""
+    placement = layout.bodies[name]
+
+    def depth(theta: float) -> float:
+        x, y = layout.axis_at(placement, theta)
+        return disc_depth(_moved(box, d, theta), x, y, radius)
+    width = span[1] - span[0]
+    if width <= 1e-12:
+        return depth(span[0]), span[0]
+    turn = abs(layout.bodies[placement.carrier].ratio) if placement.carrier is not None else 0.0
+    steps = min(20000, max(16, math.ceil(width * turn / math.radians(1.0)),
+                           math.ceil(width * math.hypot(*d) / 0.5)))
+    thetas = [span[0] + width * k / steps for k in range(steps + 1)]
+    depths = [depth(t) for t in thetas]
+    best = max(range(len(thetas)), key=depths.__getitem__)
+    lo, hi = thetas[max(best - 1, 0)], thetas[min(best + 1, steps)]
+    ratio = (math.sqrt(5) - 1) / 2
+    for _ in range(60):
+        m1, m2 = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+        if depth(m1) >= depth(m2):
+            hi = m2
+        else:
+            lo = m1
+    refined = (lo + hi) / 2
+    return max((depths[best], thetas[best]), (depth(refined), refined))
+
+
 def rack_clearances(layout: Layout, meshing: set, others: list[tuple[str, str, float, float, float, float]],
                     outer: dict[str, float]) -> dict[frozenset, tuple[str, str, float, float]]:
     """(instance, instance, depth, input angle) for each two racks of different bodies
     whose bars overlap on overlapping face heights, and each rack and external gear in no
     mesh with it whose tip disc (radius `outer`) reaches into its bar: each at the input
     angle of the racks' `travel` where the two come nearest (the bars slide along their
-    length, the gears' discs stay), so the bars clear over their whole travel."""
+    length, the gears' discs stay; a planet's disc goes round its orbit, `orbit_deepest`),
+    so the bars clear over their whole travel."""
     found: dict[frozenset, tuple[str, str, float, float]] = {}
     span = travel(layout)
     boxes = rack_boxes(layout)
@@ -212,6 +301,10 @@ def rack_clearances(layout: Layout, meshing: set, others: list[tuple[str, str, f
         for pb, b, xb, yb, z0, z1 in others:
             if frozenset((a, b)) in meshing:
                 continue
+            if layout.bodies[pb].carrier is not None:   # a planet: round its orbit
+                depth, theta = orbit_deepest(layout, box, va, span, pb, outer[b])
+                mates.append((pb, b, depth, (z0, z1), theta))
+                continue
             theta = closest(span, (xb - box[0], yb - box[1]), va)
             mates.append((pb, b, disc_depth(_moved(box, va, theta), xb, yb, outer[b]), (z0, z1), theta))
         for pb, b, depth, (z0, z1), theta in mates:
@@ -221,3 +314,21 @@ def rack_clearances(layout: Layout, meshing: set, others: list[tuple[str, str, f
             if depth > TOLERANCE and (key not in found or depth > found[key][2]):
                 found[key] = (pa, pb, depth, theta)
     return found
+
+
+def teeth_that_clear(layout: Layout, rack: str, meshing: set, others: list[tuple[str, str, float, float, float, float]],
+                     outer: dict[str, float]) -> int | None:
+    """The most teeth, fewer than the rack's own, whose bar (laid out as this one is, and
+    its travel with it: a shorter bar slides less far) still carries every pinion of it and
+    clears every body `rack_clearances` compares it with over its whole travel, each count
+    re-checked so; None when no count down to the fewest that carry its pinions does. (A bar
+    that carries its pinions at n teeth carries them at n + 1: the search stops there.)"""
+    import dataclasses
+    spec = layout.specs[rack]
+    for n in range(spec.teeth - 1, 2, -1):
+        trial = dataclasses.replace(layout, specs={**layout.specs, rack: spec.with_(teeth=n)})
+        if reach_diagnostics(trial):
+            return None
+        if not any(rack in key for key in rack_clearances(trial, meshing, others, outer)):
+            return n
+    return None
