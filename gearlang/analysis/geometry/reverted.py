@@ -44,8 +44,20 @@ def required_shift_sum(pair: PairGeometry, center: sympy.Expr) -> float | None:
     cosine = reference * sympy.cos(t1.alpha_t) / center
     if not 0 < num(cosine) <= 1:
         return None
+    if _at_reference(cosine, t1.alpha_t):
+        return 0.0   # a_w' = a_t: inv a_w' - inv a_t is sympy's exact 0
     alpha = sympy.acos(cosine)
     return num(z_sum * (inv(alpha) - inv(t1.alpha_t)) / (2 * sympy.tan(t1.alpha_n)))
+
+
+def _at_reference(cosine: sympy.Expr, alpha_t: sympy.Expr) -> bool:
+    """Whether cos a_w' is cos(a_t) itself, a_t = r pi with 0 < r < 1/2: then sympy's acos
+    gives a_t back (acos(cos x) = x on [0, pi]); asked first, it builds its table of
+    special values (9 ms, once a process) to find that out."""
+    if not (isinstance(cosine, sympy.cos) and cosine.args[0] == alpha_t):
+        return False
+    parts = alpha_t.args if alpha_t.is_Mul else ()
+    return len(parts) == 2 and parts[1] is sympy.pi and parts[0].is_Rational and 0 < parts[0] < sympy.Rational(1, 2)
 
 
 def check_shared_axes(train: Train, pairs: list[PairGeometry]) -> list[Diagnostic]:
