@@ -56,8 +56,10 @@ def _at_reference(cosine: sympy.Expr, alpha_t: sympy.Expr) -> bool:
     special values (9 ms, once a process) to find that out."""
     if not (isinstance(cosine, sympy.cos) and cosine.args[0] == alpha_t):
         return False
-    parts = alpha_t.args if alpha_t.is_Mul else ()
-    return len(parts) == 2 and parts[1] is sympy.pi and parts[0].is_Rational and 0 < parts[0] < sympy.Rational(1, 2)
+    if not (alpha_t.is_Mul and len(alpha_t.args) == 2 and alpha_t.args[1] is sympy.pi):
+        return False
+    share = alpha_t.args[0]
+    return bool(share.is_Rational and 0 < share < sympy.Rational(1, 2))
 
 
 def check_shared_axes(train: Train, pairs: list[PairGeometry]) -> list[Diagnostic]:
