@@ -1252,3 +1252,23 @@ def test_thin_tips_are_judged_on_the_normal_tip_land() -> None:
             "    mesh p -- w\n}\n")
     (thin,) = [d for d in analyze(spec).diagnostics if d.code == "thin-tips"]
     assert f"{s_an * 1000:.3g} mm" in thin.message
+
+
+def test_the_shift_sum_shortcut_at_the_reference_distance_is_acos_exactly():
+    """reverted._at_reference skips sympy.acos where cos a_w' is cos(a_t) itself: there
+    acos(cos(r pi)) is r pi (the principal value on [0, pi]), so inv a_w' - inv a_t is 0."""
+    import sympy
+
+    from gearlang.analysis.geometry.reverted import _at_reference
+
+    taken = 0
+    for q in range(2, 40):
+        for p in range(1, q):
+            alpha = sympy.Rational(p, q) * sympy.pi
+            cosine = sympy.cos(alpha)
+            if _at_reference(cosine, alpha):
+                taken += 1
+                assert 0 < alpha < sympy.pi / 2 and sympy.acos(cosine) == alpha
+    assert taken == 279 and _at_reference(sympy.cos(sympy.pi / 9), sympy.pi / 9)   # 20 deg; the rest evaluate
+    assert not _at_reference(sympy.cos(sympy.Rational(1, 9) * sympy.pi) / 2, sympy.pi / 9)
+    assert not _at_reference(sympy.cos(sympy.pi / 9), sympy.pi / 10)
