@@ -31,19 +31,18 @@ bodies that use the eliminated speed, so n stacked planetaries close in near-lin
 from __future__ import annotations
 
 from collections import defaultdict, deque
-from dataclasses import dataclass, field
 from fractions import Fraction
-from functools import cached_property, lru_cache
+from functools import cached_property
 from typing import TYPE_CHECKING, Iterable, Mapping
 
 import sympy
 
 from gearlang.analysis.kinematics.angles import angle_symbol, stage_g
-from gearlang.analysis.kinematics.coefficients import (Arena, Atom, as_sympy, is_number, linear,
-                                                      to_atom)
+from gearlang.analysis.kinematics.coefficients import Atom, as_sympy, is_number, linear, to_atom
 from gearlang.analysis.deadline import check as check_deadline
 from gearlang.analysis.kinematics.graph import MechanismGraph, MeshEdge
 from gearlang.analysis.kinematics.senses import facing_bevels, rack_side, tilt
+from gearlang.analysis.kinematics.solutions import Form, Solution, remembered, tidy
 from gearlang.analysis.result import KinematicsError, Relation, speed_symbol
 from gearlang.model import GearKind, Hand, MeshKind, ShiftKind
 from gearlang.exact import as_expr
@@ -52,23 +51,6 @@ if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy
     from sympy import Expr
 else:
     Expr = sympy.Expr
-Form = dict  # sympy.Symbol -> coefficient (an Atom of the arena): a linear form in the free speeds
-
-
-def tidy(expr: Expr, limit: int = 12) -> Expr:
-    """cancel() for an expression of a few params; long products are left as products."""
-    if expr.is_Rational or len(expr.free_symbols) > limit:
-        return expr
-    return _cancelled(expr)
-
-
-@lru_cache(maxsize=4096)
-def _cancelled(expr: Expr) -> Expr:
-    """sympy.cancel, remembered: an analysis asks for the same few dozen coefficients about
-    four times each (speeds, torques, instant centres, the report), and cancel is pure."""
-    return sympy.cancel(expr)
-
-
 def pitch_radius(gear) -> Expr:
     """r = m_t N / 2 (Eq. 1.5) with the transverse module m_t = m_n / cos(beta) of a helical
     gear (`module` is the normal one); in units of the module when no module is known."""
@@ -160,40 +142,6 @@ def _has_teeth(edge: MeshEdge) -> bool:
         gear = edge.gear_b if edge.gear_a.kind is GearKind.RACK else edge.gear_a
         return gear.teeth is not None
     return edge.gear_a.teeth is not None and edge.gear_b.teeth is not None
-
-
-@dataclass
-class Solution:
-    """The outcome of one elimination: every body's speed as a form in the free speeds."""
-
-    forms: dict[str, Form]                 # body -> form
-    free: list[sympy.Symbol]               # free speeds left, in order
-    free_body: dict[sympy.Symbol, str]     # which body each free speed belongs to
-    inputs: list[sympy.Symbol]             # the free speeds the caller asked for
-    dependent_inputs: list[str] = field(default_factory=list)
-    redundant: list[int] = field(default_factory=list)      # rows whose residual vanished
-    eliminating: list[int] = field(default_factory=list)    # rows that removed a free speed
-    arena: Arena = field(default_factory=Arena)
-
-    @property
-    def mobility(self) -> int:
-        return len(self.free)
-
-    def form(self, body: str, cancelled: bool = True) -> Form:
-        """The body's speed as {free speed: coefficient}, coefficients resolved as sympy and,
-        unless `cancelled` is False, tidied (cancel() when they have at most 12 params)."""
-        check_deadline()
-        if not cancelled:
-            return {s: self.arena.resolve(c) for s, c in self.forms[body].items()}
-        return {s: tidy(self.arena.resolve(c)) for s, c in self.forms[body].items()}
-
-    def speed(self, body: str, cancelled: bool = True) -> Expr:
-        """The body's speed; `cancelled=False` leaves each coefficient the exact product the
-        elimination built (one flat product with its free speed), for large trains."""
-        if not cancelled:
-            check_deadline()
-            return sympy.Add(*[self.arena.resolve(c, times=s) for s, c in self.forms[body].items()])
-        return sympy.Add(*[c * s for s, c in self.form(body).items()])
 
 
 class Closure:
@@ -310,8 +258,16 @@ class Closure:
     # ------------------------------------------------------------ elimination
     def eliminate(self, held: Iterable[str] = (), engaged: Iterable[str] = (),
                   inputs: Iterable[str] | None = None) -> Solution:
-        """Solve every mesh equation for the given configuration (see the module docstring)."""
+        """Solve every mesh equation for the given configuration (see the module docstring),
+        once per classes and inputs (solutions.remembered: the states ask several times)."""
         cls = self.classes(held, engaged)
+        asked = tuple(inputs or ())
+        return remembered(self, (tuple(cls[b] for b in self.graph.bodies), asked),
+                          lambda: self._eliminate(cls, asked))
+
+    def _eliminate(self, cls: dict[str, str], inputs: tuple[str, ...]) -> tuple[Solution, int]:
+        """The elimination, and how many cooperative checks it passed."""
+        checks = 0
         ground = cls[self.ground]
         self._members: dict[str, list[str]] = defaultdict(list)
         for b in self.graph.bodies:
@@ -379,7 +335,7 @@ class Closure:
 
         main = self.graph.ground_jointed()
         rank = {b: i for i, b in enumerate(main)}
-        for name in inputs or ():
+        for name in inputs:
             body = self._bodies(name)[0]
             k = cls[body]
             if k == ground or k in value:
@@ -399,6 +355,7 @@ class Closure:
                 if done[e]:
                     continue
                 check_deadline()
+                checks += 1
                 row = rows[e]
                 unknown = [k for k in row if k not in value]
                 if len(unknown) > 1:
@@ -429,7 +386,7 @@ class Closure:
                 new_free(k, self._name_of(k, cls), False)
             solution.forms[body] = value[k]
         solution.free = list(free)
-        return solution
+        return solution, checks
 
     def _name_of(self, k: str, cls: dict[str, str]) -> str:
         """The body that names a class's free speed: its first main member, else its first."""

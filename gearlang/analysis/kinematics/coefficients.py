@@ -170,6 +170,15 @@ class Arena:
         self._ready: set[Coef] = set()                       # every sum below it resolved
         self._resolved: dict[tuple[Coef, Expr | None], Expr | Linear] = {}
 
+    def fork(self) -> Arena:
+        """An arena in this one's state (probes, generator, what is resolved), to go on alone:
+        a remembered elimination's (solutions.py), as a new elimination would leave it."""
+        other = Arena()
+        other.count, other._leaf_probe, other._inverse = self.count, dict(self._leaf_probe), dict(self._inverse)
+        other._random.setstate(self._random.getstate())
+        other._sum_expr, other._ready, other._resolved = dict(self._sum_expr), set(self._ready), dict(self._resolved)
+        return other
+
     # ------------------------------------------------------------ probes
     @overload
     def value(self, x: int | Fraction) -> int: ...
