@@ -23,11 +23,13 @@ planets N_p = (N_r - N_s)/2 of each ring, (N_s + N_r1)/(N_r2 - N_r1).
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from fractions import Fraction
 from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
 import sympy
 
 from gearlang.analysis.constraints.planet_sets import JoinGroups
+from gearlang.analysis.kinematics.statics import echelon, rational_rows
 from gearlang.diagnostics import Diagnostic, note
 from gearlang.model import Analysis, JointKind, Mesh, MeshKind, ShiftKind, Train
 from gearlang.model.bindings import value_example
@@ -47,6 +49,21 @@ FREE_TEETH = "meshes with free tooth counts"
 def mesh_speeds(rows: Sequence[Mapping[str, Expr]], variables: Sequence[str],
                 driver: str, speed: Expr) -> dict[str, Expr] | None:
     """Speeds satisfying every row with `driver` at `speed`; None unless exactly 1 dof."""
+    exact = rational_rows([[row.get(v, 0) for v in variables] for row in rows] + [[speed]])
+    if exact is not None:   # rational rows: the same nullspace in Fractions (its scale cancels)
+        matrix, speed_q = exact[:-1], exact[-1][0]
+        pivots = echelon(matrix, len(variables))
+        if len(variables) - len(pivots) != 1:
+            return None
+        free = next(i for i in range(len(variables)) if i not in pivots)
+        vector = [Fraction(0)] * len(variables)
+        vector[free] = Fraction(1)
+        for row, column in zip(matrix, pivots):
+            vector[column] = -row[free]
+        k = variables.index(driver)
+        if vector[k] == 0:
+            return None
+        return {v: _number(vector[i] / vector[k] * speed_q) for i, v in enumerate(variables)}
     matrix = sympy.Matrix([[row.get(v, 0) for v in variables] for row in rows]) if rows else \
         sympy.zeros(0, len(variables))
     basis = matrix.nullspace() if rows else [sympy.eye(len(variables))[:, i] for i in range(len(variables))]
@@ -70,6 +87,17 @@ def mesh_loads(rows: Sequence[Mapping[str, Expr]], variables: Sequence[str],
     reaction or an output load. A body in both (the input clutched to the output, a direct
     gear) carries the sum: its known torque plus the unknown one.
     """
+    if len(set(unknown)) == len(unknown) and (rows or unknown):
+        exact = rational_rows([[row.get(v, 0) for row in rows] + [-int(v == u) for u in unknown]
+                               + [external.get(v, 0)] for v in variables])
+        if exact is not None:   # rational: the unique solution in Fractions, else sympy's
+            size = len(rows) + len(unknown)
+            pivots = echelon(exact, size + 1)
+            if size in pivots:
+                return None   # inconsistent, as linsolve finds
+            if len(pivots) == size:
+                values = [_number(row[size]) for row in exact[:size]]
+                return values[:len(rows)], dict(zip(unknown, values[len(rows):])), False
     lambdas = sympy.symbols(f"lambda0:{len(rows)}")
     reactions = {v: sympy.Symbol(f"T_{i}") for i, v in enumerate(unknown)}
     equations = []
@@ -91,6 +119,10 @@ def mesh_loads(rows: Sequence[Mapping[str, Expr]], variables: Sequence[str],
         base = list(lam) + base[len(rows):]
     values = [sympy.cancel(x) for x in base]
     return values[:len(rows)], {v: values[len(rows) + i] for i, v in enumerate(unknown)}, bool(params)
+
+
+def _number(q: Fraction) -> Expr:
+    return sympy.Rational(q.numerator, q.denominator)
 
 
 # ---------------------------------------------------------------- results
@@ -218,8 +250,8 @@ def carrier_name(train: Train, groups: JoinGroups, mesh: Mesh, carrier: str) -> 
 class _System:
     """Willis rows of the unexpanded train, with held members and clutches merged."""
 
-    def __init__(self, train: Train, held: Iterable[str], engaged: Iterable[str]):
-        bound = train.bound()
+    def __init__(self, train: Train, held: Iterable[str], engaged: Iterable[str], bound: Train | None = None):
+        bound = train.bound() if bound is None else bound
         groups = JoinGroups(train)
         for name in engaged:
             element = train.shift_elements.get(name)
@@ -262,7 +294,8 @@ class _System:
         return sympy.Integer(0) if body == self.ground else speeds.get(body, sympy.Integer(0))
 
 
-def _flow(train: Train, analysis: Analysis, state: str | None) -> tuple[PowerFlow | None, str | None]:
+def _flow(train: Train, analysis: Analysis, state: str | None,
+          bound: Train | None = None) -> tuple[PowerFlow | None, str | None]:
     if len(analysis.inputs) != 1 or len(analysis.outputs) != 1:
         return None, "needs one input and one output"
     engaged: tuple[str, ...] = ()
@@ -273,7 +306,7 @@ def _flow(train: Train, analysis: Analysis, state: str | None) -> tuple[PowerFlo
     clutches = [e for e in engaged if e in train.shift_elements
                 and train.shift_elements[e].kind is ShiftKind.CLUTCH]
     held = tuple(analysis.held) + tuple(brakes)
-    system = _System(train, held, clutches)
+    system = _System(train, held, clutches, bound)
     free = [as_expr(c) for row in system.rows for c in row.values() if not as_expr(c).is_number]
     if free and any(not c.is_polynomial() or sympy.Poly(c).total_degree() > 1 for c in free):
         return None, f"{FREE_TEETH} not linear in the params would swell the exact solve"
@@ -314,6 +347,8 @@ def _flow(train: Train, analysis: Analysis, state: str | None) -> tuple[PowerFlo
     def ratio(values: list[Expr]) -> Expr:
         if not values or power_in == 0:
             return sympy.Integer(0)
+        if power_in.is_Rational and all(v.is_Rational for v in values):   # what simplify gives
+            return max(abs(v) for v in values) / abs(power_in)
         return sympy.simplify(sympy.Max(*[sympy.Abs(v) for v in values]) / sympy.Abs(power_in))
 
     notes = tuple(f"mesh `{m}` is not part of the power analysis" for m in system.skipped)
@@ -384,8 +419,8 @@ def _fergusson_setting(train: Train, source: str, sink: str,
     return None
 
 
-def _shares_a_moving_carrier(train: Train) -> bool:
-    system = _System(train, (), ())
+def _shares_a_moving_carrier(train: Train, bound: Train) -> bool:
+    system = _System(train, (), (), bound)
     return any(carrier != system.ground for _, _, _, carrier, _ in system.meshes)
 
 
@@ -398,14 +433,15 @@ def circulating_power(train: Train, analysis: Any = None) -> tuple[list[PowerFlo
     skipped (the exact solve swells);
     bound teeth are solved exactly at any size.
     """
-    if not _shares_a_moving_carrier(train):
+    bound = train.bound()   # one substitution for every block and state
+    if not _shares_a_moving_carrier(train, bound):
         return [], []
     flows: list[PowerFlow] = []
     diagnostics: list[Diagnostic] = []
     for index, block in enumerate(train.analyses, 1):
         states: Sequence[str | None] = train.states_of(block) or [None]
         for state in states:
-            flow, why = _flow(train, block, state)
+            flow, why = _flow(train, block, state, bound)
             flow = replace(flow, block=index, state=state) if flow is not None else None
             if flow is None:
                 # said, not silently left out: free teeth always, the rest when `tables` asks

@@ -72,11 +72,15 @@ class Engine:
                                                              held, engaged)))
         else:
             g_sym = self._gain(self.symbolic, input, output, held, engaged)
-            g_exact = sympy.cancel(self._gain(self.exact_closure, input, output, held, engaged))
+            g_exact = sympy.cancel(self._gain(self.exact_closure, input, output, held, engaged)) \
+                if self.exact_closure is not self.symbolic else None   # no params: the same
             g_sym = sympy.cancel(g_sym)
-        return Ratio(input, output, tuple(held), state, engaged, g_sym,
-                     None if g_sym == 0 else sympy.cancel(1 / g_sym), g_exact,
-                     None if g_exact == 0 else sympy.cancel(1 / g_exact),
+        i_sym = None if g_sym == 0 else sympy.cancel(1 / g_sym)
+        if g_exact is None:
+            g_exact, i_exact = g_sym, i_sym
+        else:
+            i_exact = None if g_exact == 0 else sympy.cancel(1 / g_exact)
+        return Ratio(input, output, tuple(held), state, engaged, g_sym, i_sym, g_exact, i_exact,
                      self.compound_form(input, output, held, engaged), span)
 
     def _gain(self, closure: Closure, input: str, output: str, held: tuple[str, ...],

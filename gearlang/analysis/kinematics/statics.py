@@ -11,6 +11,7 @@ set as one body does no work. The ground's reaction is whatever balances the res
 from __future__ import annotations
 
 from fractions import Fraction
+from functools import lru_cache
 from typing import TYPE_CHECKING, Iterable, Mapping
 
 import sympy
@@ -55,9 +56,28 @@ def torques(closure: Closure, loads: Mapping[str, Expr], held: Iterable[str] = (
         first = next(iter(unknown))
         given[first] = unknown.pop(first)
     total = {n: given[n] if n in given else unknown[n] for n in bodies}   # each is one or the other
-    forms = {b: sol.form(b) for b in bodies.values()}
+    forms = {b: tuple(sol.form(b).items()) for b in bodies.values()}
+    return dict(_balance(tuple(bodies.items()), tuple(total.items()), tuple(unknown.items()),
+                         tuple(forms.items()), tuple(sol.free), graph.ground,
+                         one_plane(graph, bodies.values())))
+
+
+@lru_cache(maxsize=256)
+def _balance(bodies_: tuple[tuple[str, str], ...], total_: tuple[tuple[str, Expr], ...],
+             unknown_: tuple[tuple[str, Expr], ...], forms_: tuple[tuple[str, tuple], ...],
+             free: tuple[sympy.Symbol, ...], ground: str, flat: bool) -> dict[str, Expr]:
+    """torques' virtual-work solve, remembered: two blocks that differ only in what they
+    hold (released here) ask the same. `flat`: one_plane, so the ground's reaction is given."""
+    bodies, total, unknown = dict(bodies_), dict(total_), dict(unknown_)
+    forms = {b: dict(form) for b, form in forms_}
+    fast = rational_torques(bodies, total, unknown, forms, list(free))
+    if fast is not None:   # the same values as below, without sympy's solve and cancel
+        torques_ = {n: _factored(fast[unknown[n]] if n in unknown else total[n]) for n in bodies}
+        reaction = -sympy.Add(*torques_.values())
+        torques_[ground] = (reaction if reaction.is_Rational else sympy.cancel(reaction)) if flat else None
+        return torques_
     equations = []
-    for q in sol.free:
+    for q in free:
         eq = sympy.Add(*[total[n] * forms[b].get(q, 0) for n, b in bodies.items()])
         if eq != 0:
             equations.append(eq)
@@ -80,7 +100,7 @@ def torques(closure: Closure, loads: Mapping[str, Expr], held: Iterable[str] = (
         result[n] = sympy.factor(value) if len(value.free_symbols) <= 12 else value
     # couples about parallel axes add to the ground's; a bevel's, a worm's or a rack's
     # force do not (N*m about two axes, or N with N*m): then the ground's is not given
-    result[graph.ground] = sympy.cancel(-sympy.Add(*result.values())) if one_plane(graph, bodies.values()) else None
+    result[ground] = sympy.cancel(-sympy.Add(*result.values())) if flat else None
     return result
 
 
@@ -132,6 +152,84 @@ def linear_values(equations: list[Expr], unknowns: list[sympy.Symbol]) -> dict[s
             for r, column in pivots}
 
 
+def rational_torques(bodies: Mapping[str, str], total: Mapping[str, Expr], unknown: Mapping[str, Expr],
+                     forms: Mapping[str, Mapping[sympy.Symbol, Expr]], free: list[sympy.Symbol]
+                     ) -> dict[Expr, Expr] | None:
+    """The unknown torques when every speed coefficient is a rational number and every given
+    torque a symbol or a number: the one solution torques() finds (virtual work), solved in
+    Fractions. None (then torques' own way) otherwise, or when it is not unique or none."""
+    unknowns = list(unknown.values())
+    given = list(dict.fromkeys(t for n, t in total.items() if n not in unknown and t.is_Symbol))
+    if set(given) & set(unknowns) or any(not t.is_Rational for n, t in total.items()
+                                         if n not in unknown and not t.is_Symbol):
+        return None
+    column = {s: i for i, s in enumerate(unknowns + given)}
+    size = len(unknowns)
+    matrix = []
+    for q in free:   # sum_m T_m dw_m/dq = 0, the given torques' terms on the right
+        row = [Fraction(0)] * (len(column) + 1)
+        for n, b in bodies.items():
+            c = forms[b].get(q, 0)
+            if c != 0:
+                if not (isinstance(c, sympy.Basic) and c.is_Rational):
+                    return None
+                f, t = Fraction(int(c.p), int(c.q)), total[n]
+                if t.is_Symbol:
+                    row[column[t]] += f if n in unknown else -f
+                else:
+                    row[-1] -= f * Fraction(int(t.p), int(t.q))
+        matrix.append(row)
+    if len(echelon(matrix, size)) != size or any(x != 0 for row in matrix[size:] for x in row):
+        return None
+    return {u: sympy.Add(*[sympy.Rational(x.numerator, x.denominator) * s
+                           for x, s in zip(row[size:], given + [sympy.Integer(1)])])
+            for u, row in zip(unknowns, matrix)}
+
+
+def _factored(value: Expr) -> Expr:
+    """sympy.factor of a torque (when it has at most 12 symbols), which leaves a number, a
+    symbol and a rational multiple of one as they are."""
+    if value.is_Rational or value.is_Symbol or (value.is_Mul and len(value.args) == 2
+                                              and value.args[0].is_Rational and value.args[1].is_Symbol):
+        return value
+    return sympy.factor(value) if len(value.free_symbols) <= 12 else value
+
+
+def rational_rows(rows: list[list[object]]) -> list[list[Fraction]] | None:
+    """A matrix of ints and sympy numbers as Fractions; None unless every entry is rational."""
+    out: list[list[Fraction]] = []
+    for row in rows:
+        out.append([])
+        for x in row:
+            if type(x) is int:
+                out[-1].append(Fraction(x))
+            elif isinstance(x, sympy.Basic) and x.is_Rational:
+                out[-1].append(Fraction(int(x.p), int(x.q)))
+            else:
+                return None
+    return out
+
+
+def echelon(matrix: list[list[Fraction]], columns: int) -> list[int]:
+    """Reduce `matrix` in place to reduced row echelon form in its first `columns` columns
+    (Gauss-Jordan in Fractions, exact); the pivot columns, one per leading row."""
+    pivots: list[int] = []
+    for column in range(columns):
+        top = len(pivots)
+        pick = next((r for r in range(top, len(matrix)) if matrix[r][column] != 0), None)
+        if pick is None:
+            continue
+        matrix[top], matrix[pick] = matrix[pick], matrix[top]
+        lead = matrix[top][column]
+        matrix[top] = [x / lead for x in matrix[top]]
+        for r in range(len(matrix)):
+            factor = matrix[r][column] if r != top else 0
+            if factor:
+                matrix[r] = [a - factor * b for a, b in zip(matrix[r], matrix[top])]
+        pivots.append(column)
+    return pivots
+
+
 def torque_relations(closure: Closure, analysis: Analysis | None,
                      mobility: int) -> list[TorqueRelation]:
     """The torque relations the report prints: the analyze block's members, or the main ones."""
@@ -165,6 +263,13 @@ def force_eliminated(ratios: dict[str, Expr], arm: str) -> Expr | None:
     """The Eq. 1.25b form: with T_j = t_j T_ref, the relation sum v_j T_j = 0 with
     v_sun = -t_arm t_ring, v_arm = 2 t_sun t_ring, v_ring = -t_sun t_arm, which is what
     eliminating the two tooth forces of Eq. 1.24a-c leaves (v . t = 0 since sum t = 0)."""
+    return _force_eliminated(tuple(ratios.items()), arm)
+
+
+@lru_cache(maxsize=64)
+def _force_eliminated(items: tuple[tuple[str, Expr], ...], arm: str) -> Expr | None:
+    """force_eliminated, remembered: the blocks of a planetary ask it of the same torques."""
+    ratios = dict(items)
     ref = next(iter(ratios))
     t = {m: sympy.cancel(v / torque_symbol(ref)) for m, v in ratios.items()}
     if any(v.has(torque_symbol(ref)) for v in t.values()):
