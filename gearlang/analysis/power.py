@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 import sympy
 
 from gearlang.analysis.constraints.planet_sets import JoinGroups
-from gearlang.analysis.kinematics.statics import echelon, rational_rows
+from gearlang.analysis.kinematics.statics import echelon, rational, rational_rows
 from gearlang.diagnostics import Diagnostic, note
 from gearlang.model import Analysis, JointKind, Mesh, MeshKind, ShiftKind, Train
 from gearlang.model.bindings import value_example
@@ -63,7 +63,7 @@ def mesh_speeds(rows: Sequence[Mapping[str, Expr]], variables: Sequence[str],
         k = variables.index(driver)
         if vector[k] == 0:
             return None
-        return {v: _number(vector[i] / vector[k] * speed_q) for i, v in enumerate(variables)}
+        return {v: rational(vector[i] / vector[k] * speed_q) for i, v in enumerate(variables)}
     matrix = sympy.Matrix([[row.get(v, 0) for v in variables] for row in rows]) if rows else \
         sympy.zeros(0, len(variables))
     basis = matrix.nullspace() if rows else [sympy.eye(len(variables))[:, i] for i in range(len(variables))]
@@ -96,7 +96,7 @@ def mesh_loads(rows: Sequence[Mapping[str, Expr]], variables: Sequence[str],
             if size in pivots:
                 return None   # inconsistent, as linsolve finds
             if len(pivots) == size:
-                values = [_number(row[size]) for row in exact[:size]]
+                values = [rational(row[size]) for row in exact[:size]]
                 return values[:len(rows)], dict(zip(unknown, values[len(rows):])), False
     lambdas = sympy.symbols(f"lambda0:{len(rows)}")
     reactions = {v: sympy.Symbol(f"T_{i}") for i, v in enumerate(unknown)}
@@ -119,10 +119,6 @@ def mesh_loads(rows: Sequence[Mapping[str, Expr]], variables: Sequence[str],
         base = list(lam) + base[len(rows):]
     values = [sympy.cancel(x) for x in base]
     return values[:len(rows)], {v: values[len(rows) + i] for i, v in enumerate(unknown)}, bool(params)
-
-
-def _number(q: Fraction) -> Expr:
-    return sympy.Rational(q.numerator, q.denominator)
 
 
 # ---------------------------------------------------------------- results
@@ -481,7 +477,8 @@ def _worst(flow: PowerFlow) -> tuple[MeshPower, str, Expr] | None:
         for kind, value in (("absolute", mesh.absolute_power), ("rolling", mesh.rolling_power)):
             if value is None or flow.input_power == 0:
                 continue
-            share = sympy.Abs(value / flow.input_power)
+            share = value / flow.input_power
+            share = abs(share) if share.is_Rational else sympy.Abs(share)   # abs: the same, sooner
             if share.is_number and share > 1 and (best is None or share > best[2]):
                 best = (mesh, kind, share)
     return best

@@ -11,6 +11,7 @@ other members stay free. States no block asks about are judged on the train's de
 from __future__ import annotations
 
 import dataclasses
+from collections import Counter
 
 from gearlang import diagnostics as dg
 from gearlang.analysis.kinematics.states import Engine
@@ -225,8 +226,10 @@ def train_torques(engine: Engine, mobility: int, verdicts: list[StateResult]
         if tr is not None:
             found.append((tr, verdict.block))
     merged: dict[tuple, TorqueRelation] = {}
-    for tr, asker in found:
-        key = (tr.state, tr.reference, frozenset((k, str(v)) for k, v in tr.torques.items()))
+    asked = Counter((tr.state, tr.reference) for tr, _ in found)
+    for tr, asker in found:   # printed only where two could be the same (printing is slow)
+        key = (tr.state, tr.reference) + ((frozenset((k, str(v)) for k, v in tr.torques.items()),)
+                                          if asked[tr.state, tr.reference] > 1 else ())
         blocks: tuple[int, ...] = () if asker is None else (asker,)
         old = merged.get(key)
         if old is None:

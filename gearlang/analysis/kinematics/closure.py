@@ -426,8 +426,10 @@ class Closure:
 
     # ------------------------------------------------------------ answers
     def solve(self, held: tuple[str, ...] = (), engaged: tuple[str, ...] = (),
-              inputs: tuple[str, ...] | None = None) -> dict[str, Expr]:
-        """Every body's speed in the free input speeds (see TrainAnalysis.solve)."""
+              inputs: tuple[str, ...] | None = None,
+              bodies: Iterable[str] | None = None) -> dict[str, Expr]:
+        """Every body's speed in the free input speeds (see TrainAnalysis.solve); only those
+        of `bodies` when given (each speed is a sympy sum, cancelled)."""
         sol = self.eliminate(held, engaged, inputs)
         if inputs is not None:
             extra = [sol.free_body[s] for s in sol.free if s not in sol.inputs]
@@ -440,7 +442,7 @@ class Closure:
                 raise KinematicsError(
                     f"{len(inputs)} input(s) do not fix the mechanism: it has mobility {sol.mobility}"
                     " here; also give " + ", ".join(f"`{b}`" for b in extra))
-        return {b: sol.speed(b) for b in self.graph.bodies}
+        return {b: sol.speed(b) for b in (self.graph.bodies if bodies is None else bodies)}
 
     def _moves(self, sol: Solution, body: str) -> bool:
         """Whether a free speed is a real freedom of the train (not just an idle planet)."""

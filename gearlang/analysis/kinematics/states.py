@@ -181,8 +181,9 @@ class Engine:
         rows: list[SpeedTableRow] = []
         for pair in combinations(members, 2):
             try:
-                sym = self.symbolic.solve(inputs=pair)
-                exact = self.exact_closure.solve(inputs=pair)
+                outs = [out for out in members if out not in pair]   # cancelled below: only these
+                sym = self.symbolic.solve(inputs=pair, bodies=outs)
+                exact = self.exact_closure.solve(inputs=pair, bodies=outs)
             except KinematicsError:
                 continue
             for out in members:

@@ -181,8 +181,7 @@ def rational_torques(bodies: Mapping[str, str], total: Mapping[str, Expr], unkno
         matrix.append(row)
     if len(echelon(matrix, size)) != size or any(x != 0 for row in matrix[size:] for x in row):
         return None
-    return {u: sympy.Add(*[sympy.Rational(x.numerator, x.denominator) * s
-                           for x, s in zip(row[size:], given + [sympy.Integer(1)])])
+    return {u: sympy.Add(*[rational(x) * s for x, s in zip(row[size:], given + [sympy.Integer(1)])])
             for u, row in zip(unknowns, matrix)}
 
 
@@ -193,6 +192,11 @@ def _factored(value: Expr) -> Expr:
                                               and value.args[0].is_Rational and value.args[1].is_Symbol):
         return value
     return sympy.factor(value) if len(value.free_symbols) <= 12 else value
+
+
+def rational(q: Fraction) -> Expr:
+    """A Fraction as a sympy Rational."""
+    return sympy.Rational(q.numerator, q.denominator)
 
 
 def rational_rows(rows: list[list[object]]) -> list[list[Fraction]] | None:
@@ -211,8 +215,8 @@ def rational_rows(rows: list[list[object]]) -> list[list[Fraction]] | None:
 
 
 def echelon(matrix: list[list[Fraction]], columns: int) -> list[int]:
-    """Reduce `matrix` in place to reduced row echelon form in its first `columns` columns
-    (Gauss-Jordan in Fractions, exact); the pivot columns, one per leading row."""
+    """Reduce `matrix` (distinct row lists) in place to reduced row echelon form in its first
+    `columns` columns (Gauss-Jordan in Fractions, exact); the pivot columns, one per leading row."""
     pivots: list[int] = []
     for column in range(columns):
         top = len(pivots)
@@ -220,12 +224,16 @@ def echelon(matrix: list[list[Fraction]], columns: int) -> list[int]:
         if pick is None:
             continue
         matrix[top], matrix[pick] = matrix[pick], matrix[top]
-        lead = matrix[top][column]
-        matrix[top] = [x / lead for x in matrix[top]]
+        lead, row = matrix[top][column], matrix[top]
+        if lead != 1:
+            matrix[top] = row = [x / lead if x else x for x in row]
+        nonzero = [(j, x) for j, x in enumerate(row) if x]   # the rows are mostly zeros
         for r in range(len(matrix)):
             factor = matrix[r][column] if r != top else 0
             if factor:
-                matrix[r] = [a - factor * b for a, b in zip(matrix[r], matrix[top])]
+                other = matrix[r]
+                for j, x in nonzero:
+                    other[j] -= factor * x
         pivots.append(column)
     return pivots
 
