@@ -6,13 +6,13 @@ syntax (parse, AST) -> semantics (imports, scopes, elaboration, checks) -> model
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 import os
 from pathlib import Path
 from typing import Iterable
 
 from gearlang.diagnostics import Diagnostic, Diagnostics, GearlangError, Severity
 from gearlang.model import Model
+from gearlang.records import dataclass
 from gearlang.semantics.checks import check_train
 from gearlang.semantics.elaborate import TrainElaborator
 from gearlang.semantics.imports import LoadedFile, Loader

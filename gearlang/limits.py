@@ -11,8 +11,9 @@ import contextlib
 import dataclasses
 import math
 from contextvars import ContextVar
-from gearlang.records import dataclass
 from typing import Any, Iterator
+
+from gearlang.records import dataclass
 
 
 @dataclass(frozen=True, slots=True)

@@ -5,8 +5,9 @@ from __future__ import annotations
 import bisect
 import re
 from dataclasses import field
-from gearlang.records import dataclass
 from pathlib import Path
+
+from gearlang.records import dataclass
 
 
 _LONE_CR = re.compile(r"\r(?!\n)")

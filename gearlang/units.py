@@ -9,9 +9,11 @@ suffix the grammar accepts to its exact SI factor and dimension.
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 
 import sympy
+
+from gearlang.records import dataclass
+
 
 INCH_M = sympy.Rational(127, 5000)                                   # exactly 25.4 mm
 FOOT_M = 12 * INCH_M

@@ -44,12 +44,12 @@ import time
 from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import Any, Callable, Iterator, Protocol, TypeVar
 
 import sympy
 
 from gearlang import diagnostics as dg
+from gearlang.records import dataclass
 from gearlang.source import Span
 
 T = TypeVar("T")

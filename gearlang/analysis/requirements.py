@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy
@@ -22,6 +21,7 @@ from gearlang.analysis.measures import READERS, Unavailable, read_constraints, r
 from gearlang.analysis.requirement_hints import failed_help, undecided_help
 from gearlang.diagnostics import Diagnostic, Label, did_you_mean, error, warning
 from gearlang.model import CHECK_NAMES, MEASURE_NAMES, Measure, Requirement, Train
+from gearlang.records import dataclass
 from gearlang.source import Span
 from gearlang.exact import as_expr
 

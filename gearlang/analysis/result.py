@@ -11,13 +11,13 @@ Everything is exact sympy; "symbolic" values keep the train's params as symbols,
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any, Iterable, Mapping
 
 import sympy
 
 from gearlang.diagnostics import Diagnostic
 from gearlang.display import Displayable
+from gearlang.records import dataclass
 from gearlang.source import Span
 from gearlang.exact import as_expr
 

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+
 from gearlang.records import dataclass
+
 
 MM = 1000.0   # millimetres per metre: the model is in SI metres, every GearSpec in mm
 

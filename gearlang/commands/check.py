@@ -16,13 +16,13 @@ import json
 import os
 import sys
 from dataclasses import field
-from gearlang.records import dataclass
 from pathlib import Path
 
 from gearlang._version import __version__
 from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, compile_input, display_name,
                                       include_paths, internal_error, spec_files, usage, use_colour)
 from gearlang.diagnostics import Diagnostic, Severity
+from gearlang.records import dataclass
 
 
 @dataclass

@@ -9,10 +9,10 @@ from __future__ import annotations
 from gearlang.limits import current
 import difflib
 from dataclasses import field
-from gearlang.records import dataclass
 from enum import Enum
 from typing import Iterable, Iterator
 
+from gearlang.records import dataclass
 from gearlang.source import Span
 
 

@@ -11,9 +11,9 @@ resolve through here, so they agree.
 from __future__ import annotations
 
 import re
-from gearlang.records import dataclass
 from typing import Iterator, Union
 
+from gearlang.records import dataclass
 from gearlang.semantics.imports import LoadedFile
 from gearlang.source import Span
 from gearlang.syntax import ast

@@ -15,7 +15,6 @@ A parameter without a value stays free in both.
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 from enum import Enum
 
 from typing import TYPE_CHECKING, Union, overload
@@ -25,6 +24,7 @@ import sympy
 from gearlang.display import Displayable
 from gearlang.model.bindings import resolve_bindings
 from gearlang.model.dump import dump_train
+from gearlang.records import dataclass
 from gearlang.source import Span
 
 

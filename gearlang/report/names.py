@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import html
 import re
+
 from gearlang.records import dataclass
+
 
 GREEK = {name: (char, rf"\{name}") for name, char in (
     ("alpha", "α"), ("beta", "β"), ("gamma", "γ"), ("delta", "δ"), ("zeta", "ζ"),

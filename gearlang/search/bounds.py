@@ -11,12 +11,12 @@ margin is decided by its bound, and an equation's own test still runs on what is
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from typing import Any, Callable, Sequence
 
 import numpy as np
 import sympy
 
+from gearlang.records import dataclass
 from gearlang.search.compile import Atom, exact_in_floats
 from gearlang.search.kernels import fit, np_gcd
 from gearlang.search.space import Space

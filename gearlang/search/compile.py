@@ -14,7 +14,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy
@@ -26,6 +25,7 @@ from gearlang.diagnostics import Diagnostic, Label, error
 from gearlang.exact import as_expr
 from gearlang.limits import current
 from gearlang.model import Measure, Requirement, Train
+from gearlang.records import dataclass
 from gearlang.search.kernels import is_rational
 from gearlang.search.space import Space, axis
 

@@ -14,7 +14,6 @@ import os
 import time
 import uuid
 from dataclasses import field
-from gearlang.records import dataclass
 from fractions import Fraction
 from typing import Any, Callable
 
@@ -22,6 +21,7 @@ import numpy as np
 import sympy
 
 from gearlang.analysis.constraints.assembly import decide
+from gearlang.records import dataclass
 from gearlang.search.bounds import Bound, find_bounds, interval
 from gearlang.search.compile import Atom, Problem
 from gearlang.search.space import CHUNK

@@ -14,7 +14,6 @@ from __future__ import annotations
 import dataclasses
 import time
 from dataclasses import field
-from gearlang.records import dataclass
 from fractions import Fraction
 from typing import Any, Callable
 
@@ -25,6 +24,7 @@ from gearlang.analysis.api import analyze_train, run_hooks
 from gearlang.diagnostics import Severity, error
 from gearlang.exact import as_expr
 from gearlang.model import Train
+from gearlang.records import dataclass
 from gearlang.search.compile import Problem, SearchError
 from gearlang.search.engine import Candidate, ChunkResult, evaluate_chunk, kernels, rank, trim
 

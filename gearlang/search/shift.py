@@ -9,7 +9,6 @@ the analysis counts a state's, so a declared state and the same combination agre
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 from itertools import combinations
 from typing import Any
 
@@ -21,6 +20,7 @@ from gearlang.analysis.result import KinematicsError
 from gearlang.diagnostics import Diagnostic, error
 from gearlang.exact import as_expr
 from gearlang.model import Train
+from gearlang.records import dataclass
 
 MAX_ELEMENTS = 14
 """2^14 = 16,384 combinations: past that the listing would be read by no one."""

@@ -9,7 +9,6 @@ every value of the rest, so a worker can prune level by level, as nested loops d
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from functools import cached_property
 from fractions import Fraction
 
@@ -17,6 +16,7 @@ import numpy as np
 import sympy
 
 from gearlang.model import Domain, Param
+from gearlang.records import dataclass
 
 CHUNK = 1 << 22
 """Candidates per chunk at most: the unit of work (fixed by the space alone, so any

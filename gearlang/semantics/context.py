@@ -8,9 +8,9 @@ in joints, meshes and analysis blocks). Instances expose only their ports.
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 
 from gearlang.diagnostics import Diagnostics, Label, did_you_mean, error
+from gearlang.records import dataclass
 from gearlang.semantics.expressions import Value
 from gearlang.semantics.mechanism.gears import Settings
 from gearlang.semantics.scope import FileScope

@@ -7,7 +7,6 @@ file can never run code (no eval, sympify or parse_expr anywhere).
 from __future__ import annotations
 
 import re
-from gearlang.records import dataclass
 from typing import Callable
 
 import sympy
@@ -16,6 +15,7 @@ from gearlang import units
 from gearlang.diagnostics import Diagnostics, did_you_mean, error
 from gearlang.limits import current
 from gearlang.model import MEASURE_NAMES
+from gearlang.records import dataclass
 from gearlang.source import Span
 from gearlang.syntax import ast
 

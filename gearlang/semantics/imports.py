@@ -10,18 +10,17 @@ from __future__ import annotations
 from gearlang.limits import Limits, current
 import os
 from dataclasses import field
-from gearlang.records import dataclass
 from pathlib import Path
 
 from gearlang._paths import stdlib_dir
 from gearlang.diagnostics import Diagnostics, GearlangError, did_you_mean, error
+from gearlang.records import dataclass
 from gearlang.source import SourceFile
 from gearlang.syntax import ast
 from gearlang.syntax.parser import parse
 
 
 MAX_FILES = Limits().files  # the default; current().files is in force
-
 
 
 def display_path(path: Path) -> str:

@@ -8,12 +8,12 @@ instantiates them in their own file's scope.
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 
 import sympy
 
 from gearlang.diagnostics import Diagnostic, Diagnostics, Label, did_you_mean, error
 from gearlang.model import Param, ToothSystem
+from gearlang.records import dataclass
 from gearlang.semantics.expressions import Evaluator, Value, expect_kind, poison
 from gearlang.semantics.imports import LoadedFile
 from gearlang.semantics.order import dependencies, evaluation_order

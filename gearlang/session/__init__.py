@@ -25,7 +25,6 @@ import os
 import threading
 from collections import OrderedDict
 from dataclasses import field, replace
-from gearlang.records import dataclass
 from pathlib import Path
 from typing import Any, Callable, Generic, Hashable, Iterable, TypeVar
 from urllib.parse import unquote, urlparse
@@ -37,6 +36,7 @@ from gearlang.analysis.result import AnalysisResult, TrainAnalysis
 from gearlang.diagnostics import Diagnostic, Diagnostics, GearlangError
 from gearlang.frontend import Compilation, compile_loaded, looks_like_text, search_paths
 from gearlang.limits import current
+from gearlang.records import dataclass
 from gearlang.semantics.imports import LoadedFile, Loader
 from gearlang.session.reuse import Unmappable, shape, transplant
 from gearlang.source import SourceFile

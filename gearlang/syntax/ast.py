@@ -6,10 +6,10 @@ Expressions stay syntax here; semantics turns them into sympy objects node by no
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from fractions import Fraction
 from typing import Union
 
+from gearlang.records import dataclass
 from gearlang.source import Span
 
 

@@ -9,7 +9,6 @@ them over a train and turns violations into diagnostics.
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any, Iterable, Sequence
 
 import sympy
@@ -18,6 +17,7 @@ from gearlang.analysis.constraints import shift
 from gearlang.analysis.constraints.planet_sets import CentralMesh, Cluster
 from gearlang.analysis.result import symbol_name
 from gearlang.model import Gear, GearKind, Mesh, Train
+from gearlang.records import dataclass
 from gearlang.source import Span
 from gearlang.exact import as_expr
 

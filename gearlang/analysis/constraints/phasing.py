@@ -20,7 +20,6 @@ kernel's basis; the generic form the pairs of meshes of a planet body (`_pairwis
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from functools import reduce
 from typing import TYPE_CHECKING, Callable, Sequence
 
@@ -28,6 +27,7 @@ import sympy
 
 from gearlang.model import MeshKind, Train
 from gearlang.analysis.constraints.planet_sets import Cluster
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr

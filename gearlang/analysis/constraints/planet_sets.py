@@ -12,11 +12,11 @@ without the kinematics graph.
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 
 import sympy
 
 from gearlang.model import GearKind, JointKind, Mesh, MeshKind, Train
+from gearlang.records import dataclass
 
 
 @dataclass(frozen=True, slots=True)

@@ -14,7 +14,6 @@ their spaces (KHK: e = m_t (pi/2 + 2 x tan a_n)). Lengths are metres, angles rad
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any, Callable
 
@@ -23,6 +22,7 @@ import sympy
 
 from gearlang.analysis.geometry.involute import ToothGeometry, inv, is_num, mp, solve_inv
 from gearlang.exact import WORKING_BITS, walked
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:  # pragma: no cover
     from gearlang.model import Train

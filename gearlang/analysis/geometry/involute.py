@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import functools
 import math
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any, Callable
 
 import mpmath
@@ -26,6 +25,7 @@ import sympy
 
 from gearlang.analysis.geometry.undercut import fillet_crossing
 from gearlang.exact import to_float, to_mpf
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr

@@ -6,13 +6,13 @@ from __future__ import annotations
 
 import functools
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy
 
 from gearlang.analysis.geometry.involute import ToothGeometry, is_num, num
 from gearlang.model import Mesh, MeshKind
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr

@@ -13,11 +13,11 @@ networkx views on demand, so the analysis (and `gearlang check`) does not import
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 from gearlang import diagnostics as dg
 from gearlang.model import Gear, Joint, Mesh, MeshKind, Train
+from gearlang.records import dataclass
 from gearlang.source import Span
 from gearlang.exact import as_expr
 

@@ -12,7 +12,6 @@ pi (1/z1 - 1/z2) / cos(beta_b) (...) for an internal one (his u negative: (u - 1
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Iterable
 
 import sympy
@@ -22,6 +21,7 @@ from gearlang.analysis.geometry.worm import (efficiency_wheel_driving, efficienc
                                              lead_angle, worm_and_wheel)
 from gearlang.diagnostics import Diagnostic, error, warning
 from gearlang.model import Mesh, MeshKind, Train
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr

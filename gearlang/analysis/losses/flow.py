@@ -12,7 +12,6 @@ or whose directions never settle, is self-locking from that input.
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Mapping
 
 import sympy
@@ -20,6 +19,7 @@ import sympy
 from gearlang.analysis.losses.network import Network
 from gearlang.analysis.power import mesh_loads
 from gearlang.exact import as_expr
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr

@@ -9,7 +9,6 @@ are listed in `skipped`.
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Iterable
 
 import sympy
@@ -18,6 +17,7 @@ from gearlang.analysis.constraints.planet_sets import JoinGroups
 from gearlang.analysis.geometry.worm import worm_ratio
 from gearlang.analysis.power import axis_bases, carrier_name, willis_carrier
 from gearlang.model import GearKind, MeshKind, ShiftKind, Train
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr

@@ -4,12 +4,12 @@
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 
 from typing import TYPE_CHECKING
 
 import sympy
 from gearlang.exact import as_expr
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr

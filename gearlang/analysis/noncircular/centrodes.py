@@ -15,7 +15,6 @@ with d(phi_o)/dv = g. A negative k is a concave stretch; there g' is too high (s
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy
@@ -25,6 +24,7 @@ if TYPE_CHECKING:   # numpy is imported where it is used: it is off the check pa
 
 from gearlang.diagnostics import Diagnostic, error, warning
 from gearlang.model import GearKind, MeshKind
+from gearlang.records import dataclass
 
 V = sympy.Symbol("v", real=True)
 

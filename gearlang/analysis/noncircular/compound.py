@@ -11,12 +11,12 @@ a note.
 from __future__ import annotations
 
 from collections import deque
-from gearlang.records import dataclass
 from typing import Any
 
 import sympy
 
 from gearlang.model import MeshKind, Train
+from gearlang.records import dataclass
 
 V = sympy.Symbol("v", real=True)
 

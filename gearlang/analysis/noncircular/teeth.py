@@ -22,11 +22,11 @@ faster than any power of the step. `noncircular-teeth-fit` warns where a given m
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 from typing import TYPE_CHECKING, Any
 
 from gearlang.diagnostics import Diagnostic, warning
 from gearlang.model import MeshKind, Train
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:
     from sympy import Expr

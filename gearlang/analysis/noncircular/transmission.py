@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import functools
 from dataclasses import field
-from gearlang.records import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
@@ -30,6 +29,7 @@ if TYPE_CHECKING:   # numpy is imported where it is used: it is off the check pa
 from gearlang.analysis.noncircular.centrodes import numpy_function
 from gearlang.diagnostics import Diagnostic, Severity, error, warning
 from gearlang.model import Mesh, MeshKind, Train
+from gearlang.records import dataclass
 
 if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy is untyped
     from sympy import Expr

@@ -8,7 +8,6 @@ gearlang.cad.checks.meshes. No OCP import here.
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 
 import numpy as np
 
@@ -17,6 +16,7 @@ from gearlang.cad.layout.harmonic import StrainWave, wave_period, wave_pose
 from gearlang.cad.layout.placement import input_pitch
 from gearlang.cad.profiles.wave import Wave, turned
 from gearlang.diagnostics import error, warning
+from gearlang.records import dataclass
 
 
 def _polar_pitches(shape: SpaceShape, first: float, keep: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -138,7 +138,6 @@ def wave_diagnostics(layout, shapes: dict, flexible: set) -> list:
 
 
 AMPLITUDE_LIMIT = 0.25   # w0 / bore: real drives sit near 0.01; past ~0.57 no ellipse exists
-
 
 
 def _unbuildable(layout, strain: StrainWave) -> str | None:

@@ -17,7 +17,6 @@ tooth counts are even).
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 
 from gearlang.cad.checks.verify import MeshCheck, check_mesh
 from gearlang.cad.layout.harmonic import wave_period, wave_pose
@@ -29,6 +28,7 @@ from gearlang.cad.solids.noncircular import noncircular_sector
 from gearlang.cad.solids.occ import placed
 from gearlang.cad.solids.rack import rack_solid
 from gearlang.model import GearKind, MeshKind
+from gearlang.records import dataclass
 
 OVERLAP_LIMIT = 1e-6      # of the smaller solid's volume
 TOUCH_LIMIT = 1e-3        # mm

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Set as AbstractSet
-from gearlang.records import dataclass
 
 import numpy as np
 
@@ -25,6 +24,7 @@ from gearlang.cad.profiles.bspline import interpolate
 from gearlang.cad.profiles.involute import half_profile
 from gearlang.cad.spec import GearSpec
 from gearlang.model import GearKind, MeshKind
+from gearlang.records import dataclass
 
 # of the module: a circumferential overlap beyond this interferes. The analysis reads a
 # pair tighter than 1e-3 m_n as jammed (analysis/geometry/checks.py, JAM_TOLERANCE) and so does this check;

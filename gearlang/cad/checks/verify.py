@@ -11,7 +11,6 @@
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 
 import numpy as np
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Common
@@ -27,6 +26,7 @@ from gearlang.cad.profiles.outline import outline
 from gearlang.cad.solids.occ import bspline_curve
 from gearlang.cad.profiles.involute import involute_points, mirror
 from gearlang.cad.spec import GearSpec
+from gearlang.records import dataclass
 
 
 def flank_deviation(spec: GearSpec, samples: int = 400) -> float:

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import field
-from gearlang.records import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -31,6 +30,7 @@ from gearlang.cad.profiles.outline import outline
 from gearlang.cad.profiles.rack import rack_outline
 from gearlang.cad.spec import GearSpec
 from gearlang.model import GearKind
+from gearlang.records import dataclass
 
 TOLERANCE = 1e-5   # mm: each cubic within 0.01 um of the profile's spline (itself ~1e-5 um off)
 _SAMPLES = np.linspace(0.0, 1.0, 17)[1:-1]

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 
-from gearlang.records import dataclass
 
 from gearlang.analysis.geometry.axes import off_main_axis
 from gearlang.cad.layout.bevel import place_bevel
@@ -24,6 +23,7 @@ from gearlang.cad.layout.placement import (Layout, PairFigures, Placement, base_
                                            copies)
 from gearlang.cad.layout.planets import place_central, place_planet_mate, place_planets
 from gearlang.model import BodyKind, MeshKind, Train
+from gearlang.records import dataclass
 
 
 @dataclass(frozen=True)

@@ -18,13 +18,12 @@ No OCP import here.
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 
 from gearlang.cad.profiles.wave import Wave
 from gearlang.model import MeshKind
+from gearlang.records import dataclass
 
 WALL = 2.5          # modules of smooth wall between the flexspline's root circle and its bore
-
 
 
 @dataclass(frozen=True)

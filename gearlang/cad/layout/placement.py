@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import Callable
 
 from gearlang.cad.spec import MM, GearSpec
 from gearlang.model import BodyKind, MeshKind, Train
+from gearlang.records import dataclass
 
 
 @dataclass

@@ -30,10 +30,10 @@ face. No OCP import here.
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 
 from gearlang.cad.spec import GearSpec
 from gearlang.model import GearKind, MeshKind, Train
+from gearlang.records import dataclass
 
 
 @dataclass(frozen=True)

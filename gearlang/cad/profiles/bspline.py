@@ -11,7 +11,6 @@ one clamped B-spline with knots of multiplicity `degree` at the joins. Pure nump
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 from functools import lru_cache
 from typing import Callable
 
@@ -19,6 +18,7 @@ import numpy as np
 from scipy.interpolate import make_interp_spline
 
 from gearlang.cad.profiles.involute import chebyshev_nodes
+from gearlang.records import dataclass
 
 DEGREE = 7
 

@@ -17,12 +17,12 @@ interpolated by a B-spline (`gearlang.cad.profiles.bspline`). Pure numpy/scipy: 
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
 
 from gearlang.cad.spec import GearSpec, involute, inverse_involute
+from gearlang.records import dataclass
 
 
 @dataclass(frozen=True)

@@ -24,13 +24,13 @@ gearlang's own B-spline refit only).
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
 from scipy.optimize import brentq, newton
 
 from gearlang.cad.profiles.outline import fitted
+from gearlang.records import dataclass
 
 SPEED_SAMPLES = 2048     # samples of ds/dv over one turn for its Fourier series
 NODES = {"flank": 16, "fillet": 32, "root": 10, "tip": 16}   # Chebyshev nodes per piece

@@ -19,7 +19,6 @@ on +x). No OCP here (`gearlang codegen` writes the map as its formula).
 from __future__ import annotations
 
 import math
-from gearlang.records import dataclass
 from functools import lru_cache
 from typing import Callable
 
@@ -31,6 +30,7 @@ from scipy.special import ellipe, ellipeinc
 from gearlang.cad.profiles.bspline import DEGREE, BSpline, _chebyshev_fit, arc_length_inverse, fewest_nodes, interpolate
 from gearlang.cad.profiles.involute import half_profile
 from gearlang.cad.spec import GearSpec
+from gearlang.records import dataclass
 
 
 @lru_cache(maxsize=None)

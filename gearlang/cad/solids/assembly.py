@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import Callable, Hashable, NamedTuple
 
 from OCP.TopoDS import TopoDS_Shape
@@ -28,6 +27,7 @@ from gearlang.cad.solids.occ import cylinder, fused, placed, tilted
 from gearlang.cad.solids.rack import rack_solid
 from gearlang.cad.spec import GearSpec
 from gearlang.model import BodyKind, GearKind
+from gearlang.records import dataclass
 
 PALETTE = [(0.85, 0.33, 0.10), (0.00, 0.45, 0.74), (0.93, 0.69, 0.13), (0.49, 0.18, 0.56),
            (0.47, 0.67, 0.19), (0.30, 0.75, 0.93), (0.64, 0.08, 0.18), (0.5, 0.5, 0.5)]

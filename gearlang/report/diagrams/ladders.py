@@ -5,11 +5,11 @@ gears and the spread), from the analysis' state solutions, exact.
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 
 import sympy
 
 from gearlang.analysis.result import TrainAnalysis
+from gearlang.records import dataclass
 from gearlang.report.diagrams.members import Member, StateSpeeds, main_members, state_speeds
 from gearlang.exact import as_expr
 

@@ -11,12 +11,12 @@ scaled to the smallest whole numbers, the lowest node at 0.
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from math import gcd, lcm
 
 import sympy
 
 from gearlang.analysis.result import TrainAnalysis, speed_symbol
+from gearlang.records import dataclass
 from gearlang.report.diagrams.members import (Member, StateSpeeds, free_speeds, main_members,
                                               planet_carriers, state_speeds)
 

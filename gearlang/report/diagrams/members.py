@@ -8,12 +8,12 @@ bodies joined to it: `join gs.front_carrier, gs.rear_ring, output` is one member
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 from typing import Any
 
 import sympy
 
 from gearlang.analysis.result import KinematicsError, TrainAnalysis, speed_symbol
+from gearlang.records import dataclass
 
 
 @dataclass(frozen=True, slots=True)

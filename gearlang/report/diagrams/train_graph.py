@@ -3,11 +3,11 @@
 
 from __future__ import annotations
 
-from gearlang.records import dataclass
 
 import networkx as nx
 
 from gearlang.model import Train
+from gearlang.records import dataclass
 
 
 LAYOUT_NODES = 80

@@ -7,13 +7,13 @@ Apart from elaborate.py so that meshes.py can fill it without importing the elab
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import Protocol
 
 import sympy
 
 from gearlang import model as m
 from gearlang.diagnostics import Diagnostics
+from gearlang.records import dataclass
 from gearlang.semantics.context import Context
 from gearlang.source import Span
 from gearlang.syntax import ast

@@ -8,13 +8,13 @@ tooth system; diametral pitch is the IPS alternative to the module (m = 1/P_d).
 from __future__ import annotations
 
 from dataclasses import field
-from gearlang.records import dataclass
 from typing import Callable
 
 import sympy
 
 from gearlang.diagnostics import Diagnostics, Label, did_you_mean, error
 from gearlang.model import Gear, GearKind, Hand, ToothSystem
+from gearlang.records import dataclass
 from gearlang.semantics.expressions import Evaluator, Value, expect_kind, kind_word
 from gearlang.source import Span
 from gearlang.syntax import ast
