@@ -21,7 +21,7 @@ import mpmath
 import sympy
 
 from gearlang.analysis.geometry.involute import ToothGeometry, inv, is_num, mp, solve_inv
-from gearlang.exact import WORKING_BITS, walked
+from gearlang.exact import WORKING_BITS, to_float, walked
 from gearlang.records import dataclass
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -180,7 +180,7 @@ def _measurements(t: ToothGeometry) -> tuple[int | None, Expr | None, Expr | Non
     same gears, and a train's copies share one geometry (0.1 s of mpmath for a helix)."""
     k = None if t.internal else span_teeth(t)
     span = None if k is None else span_measurement(t, k)
-    if k is not None and (2 * k > int(t.teeth) or float(sympy.N(span, 30)) <= 0):
+    if k is not None and (2 * k > int(t.teeth) or to_float(span) <= 0):
         k, span = None, None   # anvils past the far side, or teeth too thin to exist: no span
     return (k, span) + _balls(t)
 
@@ -268,6 +268,18 @@ def train_datasheets(train: "Train", pairs: list, exact: Callable[[Expr], Expr])
             for name, tooth in getattr(pair, "tooth", {}).items():
                 meshed.setdefault(name, tooth)
     out: list[DataSheet] = []
+    done: dict[Expr, Expr] = {}
+
+    def bound(value: Expr) -> Expr:
+        """`exact(value)`, once for each value (the gears of a train share their module,
+        angles and tooth system); a number is its own."""
+        if value.is_Number:
+            return value
+        found = done.get(value)
+        if found is None:
+            found = done[value] = exact(value)
+        return found
+
     for name, gear in train.gears.items():
         if (gear.kind in (GearKind.RACK, GearKind.WORM) or gear.noncircular or gear.module is None
                 or gear.teeth is None or name in bevel):
@@ -275,7 +287,7 @@ def train_datasheets(train: "Train", pairs: list, exact: Callable[[Expr], Expr])
         if name not in meshed and lone_fault(gear) is not None:
             continue   # no sheet for teeth that cannot exist: `tooth-tip-fault` says why
         t = meshed.get(name) or tooth_of(gear, gear.module, gear.kind is GearKind.INTERNAL)
-        t = ToothGeometry(*(exact(v) if isinstance(v, sympy.Basic) else v
+        t = ToothGeometry(*(bound(v) if isinstance(v, sympy.Basic) else v
                             for v in (t.teeth, t.module_n, t.module_t, t.alpha_n, t.alpha_t, t.beta,
                                       t.x, t.addendum_coeff, t.dedendum_coeff, t.fillet_coeff,
                                       t.internal, t.tip_shortening)))

@@ -6,12 +6,15 @@ The figures come from `gearlang.analysis.geometry.inspection` (ISO 21771 / DIN 3
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import TYPE_CHECKING, Any, overload
 
+import mpmath
 import sympy
 
 from gearlang.analysis.geometry.inspection import DataSheet, train_datasheets
 from gearlang.analysis.result import AnalysisResult, TrainAnalysis
+from gearlang.exact import WORKING_BITS, walked
 from gearlang.report.derivation import Derivation, Section
 from gearlang.report.names import Name
 
@@ -19,6 +22,7 @@ if TYPE_CHECKING:   # an import, not a variable: a type to mypy even where sympy
     from sympy import Expr
 
 _LENGTH = {"mm": sympy.Integer(1000), "in": sympy.Rational(5000, 127)}
+_DEGREE = 180 / sympy.pi
 _DIGITS = {"mm": 4, "in": 5, "1/in": 4}
 
 
@@ -27,17 +31,34 @@ def sheets(ta: TrainAnalysis) -> list[DataSheet]:
     return train_datasheets(ta.train, ta.pairs, ta.exact)
 
 
+@lru_cache(maxsize=4096)
+def _float(value: Any, scale: Any = sympy.S.One) -> float:
+    """float(sympy.N(value * scale, 30)), from both walked in mpmath at 60 digits
+    (exact.walked; sympy.N where the walk declines), not from a product built in sympy;
+    kept, as the gears of a train share their module, angles and lead."""
+    found, factor = walked(value), _factor(scale)
+    if found is None or factor is None:
+        return float(sympy.N(value * scale, 30))
+    with mpmath.workprec(WORKING_BITS):
+        return float(found * factor)
+
+
+@lru_cache(maxsize=8)
+def _factor(scale: Any) -> Any:
+    return walked(scale)
+
+
 @overload
 def _length(value: None, unit: str) -> None: ...
 @overload
 def _length(value: Expr, unit: str) -> float: ...
 
 def _length(value: Expr | None, unit: str) -> float | None:
-    return None if value is None else float(sympy.N(value * _LENGTH[unit], 30))
+    return None if value is None else _float(value, _LENGTH[unit])
 
 
 def _deg(value: Any) -> float:
-    return float(sympy.N(value * 180 / sympy.pi, 30))
+    return _float(value, _DEGREE)
 
 
 def rows(sheet: DataSheet) -> list[tuple[str, str, Any, str]]:
@@ -51,7 +72,7 @@ def rows(sheet: DataSheet) -> list[tuple[str, str, Any, str]]:
         ("normal pressure angle", "alpha_n", _deg(sheet.alpha_n), "deg"),
         ("helix angle", "beta", _deg(sheet.beta), "deg"),
         ("hand of helix", "", sheet.hand or "spur", ""),
-        ("profile shift coefficient", "x", float(sympy.N(sheet.x, 30)), ""),
+        ("profile shift coefficient", "x", _float(sheet.x), ""),
         ("reference diameter", "d", _length(sheet.reference_diameter, u), u),
         ("tip diameter", "d_a", _length(sheet.tip_diameter, u), u),
         ("root diameter", "d_f", _length(sheet.root_diameter, u), u),
@@ -114,7 +135,7 @@ def datasheet_json(ta: TrainAnalysis) -> list[dict[str, Any]]:
             "gear": sheet.gear, "internal": sheet.internal, "teeth": sheet.teeth,
             "module_n": mm(sheet.module_n), "pressure_angle_n": _deg(sheet.alpha_n),
             "helix_angle": _deg(sheet.beta), "hand": sheet.hand,
-            "profile_shift": float(sympy.N(sheet.x, 30)),
+            "profile_shift": _float(sheet.x),
             "reference_diameter": mm(sheet.reference_diameter), "tip_diameter": mm(sheet.tip_diameter),
             "root_diameter": mm(sheet.root_diameter), "base_diameter": mm(sheet.base_diameter),
             "base_helix_angle": _deg(sheet.base_helix), "lead": mm(sheet.lead),
