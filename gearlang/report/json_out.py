@@ -192,8 +192,10 @@ def constraint_json(c: Any) -> dict[str, Any]:
     data = _object_json(c, ("code", "relation", "satisfied", "equation", "message", "bodies"))
     if "relation" in data and not isinstance(data["relation"], (str, type(None))):
         data["relation"] = str(data["relation"])
-    if "relation" in data and isinstance(getattr(c, "relation", None), sympy.Basic):
-        data["relation"] = sympy.sstr(c.relation)
+    relation = getattr(c, "relation", None)
+    printed = isinstance(data.get("relation"), str) and getattr(c, "length", None) is False
+    if "relation" in data and isinstance(relation, sympy.Basic) and not printed:
+        data["relation"] = sympy.sstr(relation)   # a length condition's to_json gives it in mm
     return data
 
 
@@ -232,8 +234,15 @@ def _racks(train: Any) -> frozenset[str]:
 
 def instant_center_json(c: Any) -> dict[str, Any]:
     in_metres = c.unit == "m"
+    done: dict[int, str] = {}
 
     def shown(length: Any) -> str:
+        """The length as printed; once per object (the position is the point's first)."""
+        if id(length) not in done:
+            done[id(length)] = _shown(length)
+        return done[id(length)]
+
+    def _shown(length: Any) -> str:
         if isinstance(length, sympy.Basic) and length.has(sympy.Float):   # a shifted pair's a_w
             return sympy.sstr(rounded(sympy.expand(length * 1000 if in_metres else length), 15))
         return sympy.sstr(sympy.cancel(to_mm(length)) if in_metres else length)
