@@ -10,7 +10,7 @@ from gearlang.report.sections import checks as build_checks, datasheet as build_
 from gearlang.report.sections.train import (CONVENTION, closure_section, graph_section, mobility_section,
                                    ratios_section, solution_section, symbol_names)
 from gearlang.report.derivation import Derivation, Section
-from gearlang.report.printing import report_path
+from gearlang.report.printing import one_printer, report_path
 
 
 def report_figures(ta: TrainAnalysis) -> list[tuple[str, str]]:
@@ -32,9 +32,14 @@ def renderer(fmt: str) -> Callable[[Derivation], str]:
     """The render function of a format name."""
     from gearlang.report.render import html as render_html, latex as render_latex, md as render_md, text as render_text
 
-    return {"text": render_text.render_text, "md": render_md.render_md,
-            "latex": render_latex.render_latex, "html": render_html.render_html,
-            "datasheet": render_text.render_text}[fmt]
+    render = {"text": render_text.render_text, "md": render_md.render_md,
+              "latex": render_latex.render_latex, "html": render_html.render_html,
+              "datasheet": render_text.render_text}[fmt]
+
+    def rendered(document: Derivation) -> str:
+        with one_printer():
+            return render(document)
+    return rendered
 
 
 def merge(derivations: list[Derivation], title: str) -> Derivation:
@@ -95,8 +100,9 @@ def derivation_for(ta: TrainAnalysis, title: str) -> Derivation:
 def derivations(result: AnalysisResult, file: str, train: str | None = None) -> list[Derivation]:
     """One derivation per train of the file (or only `train`)."""
     out = []
-    for ta in result.trains:
-        if train is not None and ta.name != train:
-            continue
-        out.append(derivation_for(ta, f"Train `{ta.name}` ({report_path(file)})"))
+    with one_printer():
+        for ta in result.trains:
+            if train is not None and ta.name != train:
+                continue
+            out.append(derivation_for(ta, f"Train `{ta.name}` ({report_path(file)})"))
     return out

@@ -15,7 +15,7 @@ import sympy
 from gearlang._version import __version__
 from gearlang.analysis.result import AnalysisResult, Ratio, TrainAnalysis, torque_symbol
 from gearlang.diagnostics import Diagnostic
-from gearlang.report.printing import as_expr, numeric, rounded
+from gearlang.report.printing import as_expr, numeric, one_printer, plain_text, rounded
 from gearlang.report.sections.datasheet import datasheet_json
 from gearlang.units import to_deg, to_mm, to_rpm
 
@@ -29,8 +29,12 @@ ANGLE_FIELDS = ("pressure_angle", "helix_angle", "shaft_angle", "operating_press
 
 _PRINTED: ContextVar[dict[int, tuple[Any, str]] | None] = ContextVar("_PRINTED", default=None)
 """While `report_json` runs: the sstr of each expression object printed, by identity (sympy
-hands back the same object for a twin set's radii; its printer orders every sum's terms
-by their complex values, 0.1 ms a term). Kept for that one report only."""
+hands back the same object for a twin set's radii). Kept for that one report only."""
+
+
+def text(expr: Any) -> str:
+    """`sympy.sstr(expr)`, by the report's printer (printing.one_printer)."""
+    return plain_text(expr)
 
 
 def sstr(expr: Any) -> str | None:
@@ -38,10 +42,10 @@ def sstr(expr: Any) -> str | None:
         return None
     printed = _PRINTED.get()
     if printed is None:
-        return sympy.sstr(as_expr(expr))
+        return plain_text(as_expr(expr))
     hit = printed.get(id(expr))
     if hit is None or hit[0] is not expr:
-        hit = printed[id(expr)] = (expr, sympy.sstr(as_expr(expr)))
+        hit = printed[id(expr)] = (expr, plain_text(as_expr(expr)))
     return hit[1]
 
 
@@ -59,10 +63,10 @@ def diagnostic_json(d: Diagnostic) -> dict[str, Any]:
 def ratio_json(r: Ratio, ta: TrainAnalysis | None = None) -> dict[str, Any]:
     p = r.product
     product = None if p is None else {
-        "stages": [{"driver": st.driver, "driven": st.driven, "g": sympy.sstr(st.g)}
+        "stages": [{"driver": st.driver, "driven": st.driven, "g": text(st.g)}
                    for st in p.stages],
-        "driver_teeth": [sympy.sstr(t) for t in p.driver_teeth],
-        "driven_teeth": [sympy.sstr(t) for t in p.driven_teeth],
+        "driver_teeth": [text(t) for t in p.driver_teeth],
+        "driven_teeth": [text(t) for t in p.driven_teeth],
         "idlers": list(p.idlers), "sign": int(p.sign)}
     written = None if r.written is None else {
         "input": r.written[0], "output": r.written[1], "held": list(r.written[2])}
@@ -93,7 +97,7 @@ def _symbolic(ta: TrainAnalysis, gear_name: str) -> str | None:
     gear = ta.train.gears.get(gear_name)
     if gear is None or gear.teeth is None:
         return None
-    return sympy.sstr(gear.teeth)
+    return text(gear.teeth)
 
 
 def _number(expr: Any) -> Any:
@@ -104,7 +108,7 @@ def _number(expr: Any) -> Any:
     if expr.is_Integer:
         return int(expr)
     if expr.free_symbols:
-        return sympy.sstr(expr)
+        return text(expr)
     return numeric(expr)
 
 
@@ -132,11 +136,11 @@ def torque_relations(ta: TrainAnalysis) -> list[str]:
     out: list[str] = []
     for tr in ta.torque_relations:
         if tr.relation is not None:
-            out.append(sympy.sstr(tr.relation))
+            out.append(text(tr.relation))
         for member, expr in tr.torques.items():
             if member == tr.reference:
                 continue
-            out.append(sympy.sstr(torque_symbol(member) - expr))
+            out.append(text(torque_symbol(member) - expr))
     return list(dict.fromkeys(out))
 
 
@@ -154,7 +158,7 @@ def _convert(name: str, val: Any) -> Any:
         elif name in ANGLE_FIELDS:
             val = to_deg(val)
         number = numeric(val)
-        return number if number is not None else sympy.sstr(val)
+        return number if number is not None else text(val)
     if isinstance(val, (str, int, float, bool)) or val is None:
         return val
     return str(val)
@@ -195,7 +199,7 @@ def constraint_json(c: Any) -> dict[str, Any]:
     relation = getattr(c, "relation", None)
     printed = isinstance(data.get("relation"), str) and getattr(c, "length", None) is False
     if "relation" in data and isinstance(relation, sympy.Basic) and not printed:
-        data["relation"] = sympy.sstr(relation)   # a length condition's to_json gives it in mm
+        data["relation"] = text(relation)   # a length condition's to_json gives it in mm
     return data
 
 
@@ -207,7 +211,7 @@ NONCIRCULAR_FIELDS = ("a", "b", "g", "integral_over_2pi", "period")
 def noncircular_json(item: Any) -> dict[str, Any]:
     data = _object_json(item, NONCIRCULAR_FIELDS)
     if isinstance(getattr(item, "g", None), sympy.Basic):
-        data["g"] = sympy.sstr(item.g)
+        data["g"] = text(item.g)
     return data
 
 
@@ -244,8 +248,8 @@ def instant_center_json(c: Any) -> dict[str, Any]:
 
     def _shown(length: Any) -> str:
         if isinstance(length, sympy.Basic) and length.has(sympy.Float):   # a shifted pair's a_w
-            return sympy.sstr(rounded(sympy.expand(length * 1000 if in_metres else length), 15))
-        return sympy.sstr(sympy.cancel(to_mm(length)) if in_metres else length)
+            return text(rounded(sympy.expand(length * 1000 if in_metres else length), 15))
+        return text(sympy.cancel(to_mm(length)) if in_metres else length)
 
     pos, point = c.position, getattr(c, "point", None)
     if point is None and pos is not None:   # a result built without the point
@@ -266,7 +270,7 @@ def train_json(ta: TrainAnalysis) -> dict[str, Any]:
                      "links": _number(mob.links), "pairs": _number(mob.pairs),
                      "freedoms": _number(mob.freedoms)},
         "bodies": bodies_json(ta),
-        "speed_relations": [sympy.sstr(r.expr) for r in ta.relations],
+        "speed_relations": [text(r.expr) for r in ta.relations],
         "speed_relation": sstr(ta.speed_relation),
         "torque_relations": torque_relations(ta),
         "ratios": [ratio_json(r) for r in ta.ratios],
@@ -276,7 +280,7 @@ def train_json(ta: TrainAnalysis) -> dict[str, Any]:
         "pairs": [_object_json(p, PAIR_FIELDS) for p in ta.pairs],
         "noncircular": [noncircular_json(n) for n in ta.noncircular],
         "speed_table": [{"inputs": list(r.inputs), "output": r.output,
-                         "symbolic": sympy.sstr(r.expr), "exact": sympy.sstr(r.exact)}
+                         "symbolic": text(r.expr), "exact": text(r.exact)}
                         for r in ta.speed_table],
         "drives": [drive_json(m, _racks(ta.train)) for m in ta.motions],
         "requirements": [_object_json(r, REQUIREMENT_FIELDS) for r in ta.requirements],
@@ -296,8 +300,9 @@ def report_json(result: AnalysisResult | None, file: str,
                                         if train is None or t.name == train]
     token = _PRINTED.set({})
     try:
-        return {"gearlang": __version__, "json_version": JSON_VERSION, "file": file,
-                "diagnostics": [diagnostic_json(d) for d in diags],
-                "trains": [train_json(t) for t in trains]}
+        with one_printer():
+            return {"gearlang": __version__, "json_version": JSON_VERSION, "file": file,
+                    "diagnostics": [diagnostic_json(d) for d in diags],
+                    "trains": [train_json(t) for t in trains]}
     finally:
         _PRINTED.reset(token)

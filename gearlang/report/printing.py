@@ -11,12 +11,16 @@ import html
 import html.entities
 import os
 import re
-from typing import Any, Iterable, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
+from typing import Any, Iterable, Iterator, Mapping
 
 import sympy
 
 from gearlang.exact import as_expr  # noqa: F401 - re-exported for the renderers
 from sympy.printing.mathml import MathMLPresentationPrinter
+from sympy.printing.precedence import precedence
+from sympy.printing.str import StrPrinter
 
 from gearlang.report.derivation import Cell
 from gearlang.report.names import Name
@@ -59,12 +63,151 @@ def numeric(value: sympy.Basic) -> float | None:
     return float(number.real)
 
 
+def _knows_sympy() -> bool:
+    """Whether this sympy has the printer and ordering hooks TextPrinter's shortcuts were
+    written against (sympy 1.12-1.14); without them it prints as StrPrinter itself does."""
+    try:
+        from sympy.core.exprtools import decompose_power  # noqa: F401
+    except ImportError:
+        return False
+    return (hasattr(StrPrinter, "_as_ordered_terms") and hasattr(sympy.Expr, "_parse_order")
+            and hasattr(StrPrinter(), "_print_level"))
+
+
+_SHORTCUTS = _knows_sympy()
+
+
+class TextPrinter(StrPrinter):
+    """sympy's `str()`, byte for byte, with each numeric factor's complex value (what sympy
+    orders a sum's terms by: sin(pi/9), a root) and each factor's precedence (a Mul's builds
+    its negative) found once per printer, not per term and twice per parenthesis."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._values: dict[sympy.Basic, complex | None] = {}
+        self._precedences: dict[sympy.Basic, int] = {}
+        self._parts: dict[int, tuple[Any, str]] = {}
+
+    def _print(self, expr: Any, **kwargs: Any) -> str:
+        """A part met again (the same radius in every row of a pair) printed once: by
+        identity, only inside another expression (a Float prints shorter there)."""
+        if kwargs or not _SHORTCUTS or not self._print_level or not getattr(expr, "args", None):
+            return super()._print(expr, **kwargs)
+        hit = self._parts.get(id(expr))
+        if hit is None or hit[0] is not expr:
+            hit = self._parts[id(expr)] = (expr, super()._print(expr))
+        return hit[1]
+
+    def _precedence(self, item: Any) -> int:
+        try:
+            found = self._precedences.get(item)
+        except TypeError:   # an unhashable argument (a mutable matrix)
+            return int(precedence(item))
+        if found is None:
+            found = self._precedences[item] = precedence(item)
+        return found
+
+    def parenthesize(self, item: Any, level: Any, strict: bool = False) -> str:
+        """StrPrinter.parenthesize with the precedence looked up once."""
+        rank = self._precedence(item)
+        if rank < level or (not strict and rank <= level):
+            return "(%s)" % self._print(item)
+        return self._print(item)
+
+    def _complex(self, number: sympy.Basic) -> complex | None:
+        """complex(number), or None where sympy cannot take it (it stays a generator)."""
+        if number not in self._values:
+            try:
+                self._values[number] = complex(number)
+            except (TypeError, ValueError):
+                self._values[number] = None
+        return self._values[number]
+
+    def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[Any]:
+        if order or self.order or not expr.is_Add or not _SHORTCUTS:
+            return super()._as_ordered_terms(expr, order)
+        return self._ordered_terms(expr)
+
+    def _ordered_terms(self, expr: Any) -> list[Any]:
+        """`Expr.as_ordered_terms()` (sympy 1.14, default order) with `_complex` for its
+        `complex()` calls; a sum with an O() or a noncommutative factor goes to sympy."""
+        from sympy.core.exprtools import decompose_power
+        from sympy.core.numbers import Number, NumberSymbol
+
+        def special(x: Any) -> bool:
+            return not isinstance(x, (Number, NumberSymbol))
+
+        add_args = sorted(sympy.Add.make_args(expr), key=special)
+        if len(add_args) == 2 and isinstance(add_args[0], (Number, NumberSymbol)) \
+                and isinstance(add_args[1], sympy.Mul):
+            mul_args = sorted(sympy.Mul.make_args(add_args[1]), key=special)
+            if len(mul_args) == 2 and isinstance(mul_args[0], Number) \
+                    and add_args[0].is_positive and mul_args[0].is_negative:
+                return add_args
+        gens: set[Any] = set()
+        terms = []
+        for term in sympy.Add.make_args(expr):
+            if term.is_Order or not term.is_commutative:
+                return list(expr.as_ordered_terms())
+            coeff, rest = term.as_coeff_Mul()
+            total = self._complex(coeff)
+            if total is None:
+                return list(expr.as_ordered_terms())   # sympy raises what it raises
+            powers: dict[Any, Any] = {}
+            if rest is not sympy.S.One:
+                for factor in sympy.Mul.make_args(rest):
+                    if factor.is_number:
+                        found = self._complex(factor)
+                        if found is not None:
+                            total *= found
+                            continue
+                    if not factor.is_commutative:
+                        return list(expr.as_ordered_terms())
+                    base, exp = decompose_power(factor)
+                    powers[base] = exp
+                    gens.add(base)
+            terms.append((term, ((total.real, total.imag), powers)))
+        ordered_gens = sorted(gens, key=sympy.default_sort_key)
+        index = {g: i for i, g in enumerate(ordered_gens)}
+        keyed = []
+        for term, (coeff, powers) in terms:
+            monom = [0] * len(ordered_gens)
+            for base, exp in powers.items():
+                monom[index[base]] = exp
+            keyed.append((term, (coeff, tuple(monom), ())))
+        key, reverse = expr._parse_order(None)
+        return [term for term, _ in sorted(keyed, key=key, reverse=reverse)]
+
+
+_SHARED: ContextVar[TextPrinter | None] = ContextVar("_SHARED", default=None)
+"""The printer of the report being made (`one_printer`), its memos kept for that report."""
+
+
+def plain_text(expr: Any) -> str:
+    """`sympy.sstr(expr)`, by the report's printer while one is made."""
+    printer = _SHARED.get()
+    return (TextPrinter() if printer is None else printer).doprint(expr)
+
+
+@contextmanager
+def one_printer() -> Iterator[None]:
+    """One TextPrinter for a whole report (inside another, the outer one stays)."""
+    if _SHARED.get() is not None:
+        yield
+        return
+    token = _SHARED.set(TextPrinter())
+    try:
+        yield
+    finally:
+        _SHARED.reset(token)
+
+
 def text_math(expr: sympy.Basic) -> str:
     """sympy `str()` form, with relations written `a = b` (not `Eq(a, b)`)."""
     if isinstance(expr, sympy.core.relational.Relational):
         op = _RELATION_TEXT.get(expr.rel_op, expr.rel_op)
-        return f"{sympy.sstr(expr.lhs)} {op} {sympy.sstr(expr.rhs)}"
-    return sympy.sstr(expr)
+        return f"{plain_text(expr.lhs)} {op} {plain_text(expr.rhs)}"
+    return plain_text(expr)
 
 
 def latex_names(symbols: SymbolNames, expr: sympy.Basic | None = None) -> dict[sympy.Symbol, str]:

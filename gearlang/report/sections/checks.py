@@ -16,7 +16,7 @@ from gearlang.analysis.result import TrainAnalysis
 from gearlang.report.sections.train import code, eq
 from gearlang.report.derivation import Cell, Section
 from gearlang.report.names import Name
-from gearlang.report.printing import as_expr, numeric, report_path
+from gearlang.report.printing import as_expr, numeric, plain_text, report_path
 
 
 def field(item: Any, *names: str, default: Any = None) -> Any:
@@ -136,7 +136,7 @@ def power_section(ta: TrainAnalysis) -> Section:
                       + f"{code(flow.input)} -> {code(flow.output)}"
                       + (f", {', '.join(code(h) for h in held)} held" if held else "")
                       + (f", state {code(state)}" if state is not None else "")
-                      + f": g = {sympy.sstr(flow.g)}, input power "
+                      + f": g = {plain_text(flow.g)}, input power "
                       f"{_fmt_power(flow.input_power)} W. Each mesh's tooth load from virtual "
                       "work; rolling power is measured in the carrier's frame (it sets the "
                       "mesh loss), absolute power in the ground frame.")
@@ -165,7 +165,7 @@ def power_section(ta: TrainAnalysis) -> Section:
 
 def _fmt_power(value: Any) -> str:
     number = numeric(value)
-    return sympy.sstr(value) if number is None else f"{number:.6g}"
+    return plain_text(value) if number is None else f"{number:.6g}"
 
 
 def _transmission(section: Section, item: Any) -> None:

@@ -11,7 +11,7 @@ import sympy
 from gearlang.analysis.result import TrainAnalysis
 from gearlang.report.sections.train import asked, code
 from gearlang.report.derivation import Cell, Section
-from gearlang.report.printing import numeric
+from gearlang.report.printing import numeric, plain_text
 from gearlang.exact import as_expr
 
 
@@ -81,4 +81,4 @@ def _unit(results: list, unit: str, per_unit: str) -> str:
 
 def _float(x: Any) -> str:
     number = numeric(x)
-    return sympy.sstr(x) if number is None else f"{number:.6g}"
+    return plain_text(x) if number is None else f"{number:.6g}"

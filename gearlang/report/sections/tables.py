@@ -11,7 +11,7 @@ from gearlang.exact import vanishes
 from gearlang.model import BodyKind, JointKind, ShiftKind, Train
 from gearlang.report.sections.train import asked, base_body, code, eq, names
 from gearlang.report.derivation import Section
-from gearlang.report.printing import as_expr, numeric, rounded
+from gearlang.report.printing import as_expr, numeric, plain_text, rounded
 from gearlang.units import to_mm, to_rpm
 
 
@@ -122,7 +122,7 @@ def pitch_point_section(ta: TrainAnalysis) -> Section:
     for p in ta.pitch_points:
         unit = "mm" if getattr(p, "unit", "m") == "m" else "module units"
         point = getattr(p, "point", None)
-        length = (lambda x: _mm(ta, x)) if unit == "mm" else (lambda x: sympy.sstr(ta.exact(x)))
+        length = (lambda x: _mm(ta, x)) if unit == "mm" else (lambda x: plain_text(ta.exact(x)))
         where = (f"at {length(p.radius)} {unit} from the main axis" if point is None else
                  f"at ({length(point[0])}, {length(point[1])}) {unit}, normal to its line "
                  "of centres")
@@ -158,11 +158,11 @@ def _mm(ta: TrainAnalysis, metres: sympy.Expr) -> str:
     """A length for prose: `Ns = 30 mm` style, bound params substituted (6 digits where a
     shifted pair's a_w, a Float, places it)."""
     if as_expr(metres).has(sympy.Float):
-        return sympy.sstr(rounded(sympy.expand(ta.exact(metres) * 1000)))
+        return plain_text(rounded(sympy.expand(ta.exact(metres) * 1000)))
     symbolic, bound = to_mm(metres), to_mm(ta.exact(metres))
     if vanishes(symbolic - bound):
-        return sympy.sstr(bound)
-    return f"{sympy.sstr(symbolic)} = {sympy.sstr(bound)}"
+        return plain_text(bound)
+    return f"{plain_text(symbolic)} = {plain_text(bound)}"
 
 
 def _position(ta: TrainAnalysis, centre: InstantCenter) -> object:
@@ -179,7 +179,7 @@ def _position(ta: TrainAnalysis, centre: InstantCenter) -> object:
         return length(centre.position)
     if point is None:
         return "at infinity"
-    return f"({sympy.sstr(length(point[0]))}, {sympy.sstr(length(point[1]))})"
+    return f"({plain_text(length(point[0]))}, {plain_text(length(point[1]))})"
 
 
 def states_section(ta: TrainAnalysis) -> Section:

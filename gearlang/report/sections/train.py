@@ -17,7 +17,7 @@ from gearlang.analysis.result import (Ratio, Relation, TrainAnalysis, speed_symb
 from gearlang.exact import vanishes
 from gearlang.model import GearKind
 from gearlang.report.derivation import Section
-from gearlang.report.printing import as_expr, numeric
+from gearlang.report.printing import as_expr, numeric, plain_text
 
 CONVENTION = ("Sign convention: g = w_out/w_in (Eq. 1.1), negative for a reversal; "
               "i = w_in/w_out printed beside it. Speeds `w_<body>` are rad/s, torques "
@@ -71,8 +71,8 @@ def _teeth(ta: TrainAnalysis, teeth: sympy.Expr) -> str:
     """`24`, or `Ns = 24` when the count is a bound param, or `Ns` when free."""
     bound = ta.exact(teeth)
     if bound == teeth:
-        return sympy.sstr(teeth)
-    return f"{sympy.sstr(teeth)} = {sympy.sstr(bound)}"
+        return plain_text(teeth)
+    return f"{plain_text(teeth)} = {plain_text(bound)}"
 
 
 def base_body(body: str) -> str:
@@ -142,10 +142,10 @@ def mobility_section(ta: TrainAnalysis) -> Section:
     if counted:
         section.prose(counted)
     n_, k_, f_ = (_term(x) for x in (mob.links, mob.pairs, mob.freedoms))
-    section.prose(f"With n = {sympy.sstr(mob.links)} links (ground included), k = "
-                  f"{sympy.sstr(mob.pairs)} pairs and F = {sympy.sstr(mob.freedoms)}: "
+    section.prose(f"With n = {plain_text(mob.links)} links (ground included), k = "
+                  f"{plain_text(mob.pairs)} pairs and F = {plain_text(mob.freedoms)}: "
                   f"M = 3(n - k - 1) + F = 3({n_} - {k_} - 1) + {f_} "
-                  f"= {sympy.sstr(mob.grubler)}.")
+                  f"= {plain_text(mob.grubler)}.")
     section.prose(f"The rank of the velocity constraints leaves {mob.effective} free "
                   f"speed{'s' if mob.effective != 1 else ''}: the true mobility is "
                   f"{mob.effective}.")
@@ -166,7 +166,7 @@ def mobility_section(ta: TrainAnalysis) -> Section:
 
 def _term(value: object) -> str:
     """A count inside Eq. 1.2 with the numbers substituted: `(3*n + 3)` when it is a sum."""
-    text = sympy.sstr(value)
+    text = plain_text(value)
     return f"({text})" if isinstance(value, sympy.Add) else text
 
 
@@ -353,7 +353,7 @@ def product_text(ta: TrainAnalysis, r: Ratio) -> str:
     p = r.product
     assert p is not None
     def prod(items: tuple) -> str:
-        return " * ".join(sympy.sstr(ta.exact(t)) for t in items) or "1"
+        return " * ".join(plain_text(ta.exact(t)) for t in items) or "1"
     stages = ", ".join(f"{code(st.driver)} drives {code(st.driven)}" for st in p.stages)
     many = len(p.idlers) > 1
     idlers = (f"; the idler{'s' if many else ''} {names(p.idlers)} only "
@@ -361,7 +361,7 @@ def product_text(ta: TrainAnalysis, r: Ratio) -> str:
     sign = "-" if p.sign < 0 else "+"
     return (f"As a product over the {len(p.stages)} stage(s) ({stages}){idlers}: "
             f"g = {sign}({prod(p.driver_teeth)}) / ({prod(p.driven_teeth)}) "
-            f"= {sympy.sstr(ta.exact(p.g))} (Eq. 1.17-1.18: drivers over driven, one sign "
+            f"= {plain_text(ta.exact(p.g))} (Eq. 1.17-1.18: drivers over driven, one sign "
             "change per external mesh).")
 
 
