@@ -49,6 +49,9 @@ def add_arguments(sub: Any, add_common: Any) -> None:
     p.add_argument("--write", metavar="DIR", help="write each kept design as DIR/<train>_<rank>.gear")
     p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                    help="the progress bar (default: on a terminal)")
+    p.add_argument("--deny", metavar="WARNING", action="append", default=[],
+                   help="drop every design whose full analysis gives this warning and search on for "
+                        "others: `warnings` for any, or a code such as `undercut`; repeatable")
 
 
 def _pick_train(model: Any, name: str | None) -> tuple[Any, Diagnostic | None]:
@@ -127,6 +130,12 @@ def run(args: argparse.Namespace) -> int:
     if (args.keep is not None and args.keep < 1) or (args.workers is not None and args.workers < 1):
         sys.stderr.write("gearlang search: error: --keep and --workers take a positive number\n")
         return EXIT_USAGE
+    from gearlang.search.deny import parse
+
+    deny, wrong = parse(getattr(args, "deny", None))
+    if wrong is not None:
+        sys.stderr.write(f"gearlang search: error: {wrong}\n")
+        return EXIT_USAGE
     refused = None   # before the sweep: a typo in -o or --write costs a second
     if output:
         refused = file_problem(output, "cannot-write-report", "the results", "results.json") or \
@@ -152,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
         if refused is not None:
             sys.stderr.write(render_all(diagnostics + [refused], colour))
             return EXIT_USAGE
-        return _search(args, train, diagnostics, fmt, output, colour)
+        return _search(args, train, diagnostics, fmt, output, colour, deny)
     except KeyboardInterrupt:
         return 130
     except Exception as exc:  # noqa: BLE001 - a bug of ours must not show a traceback
@@ -163,11 +172,12 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic], fmt: str,
-            output: str | None, colour: bool) -> int:
+            output: str | None, colour: bool, deny: Any = None) -> int:
     from gearlang.diagnostics.render import render_all
     from gearlang.search.compile import SearchError, compile_problem
+    from gearlang.search.deny import none_survive, spec_denied
     from gearlang.report.printing import report_path
-    from gearlang.search.output import text_table, to_csv, to_json, write_designs
+    from gearlang.search.output import text_table, to_csv, to_json, values_text, write_designs
     from gearlang.search.run import SchedulerUnreachable, search
 
     try:
@@ -176,13 +186,18 @@ def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic],
         sys.stderr.write(render_all(diagnostics + exc.diagnostics, colour))
         return EXIT_ERRORS
     shown = [d for d in diagnostics if d.severity is not Severity.NOTE]
+    spec_wide = spec_denied(train, shown, deny) if deny is not None else None
+    if spec_wide is not None:   # the spec's own warnings: every design would have them
+        sys.stderr.write(render_all(shown + [spec_wide], colour))
+        return EXIT_ERRORS
     if shown and fmt != "json":
         sys.stderr.write(render_all(shown, colour))
     choice = getattr(args, "progress", "auto")
     bar_on = choice == "always" or (choice == "auto" and sys.stderr.isatty() and fmt != "json")
     try:
         with _Bar(bar_on, forced=choice == "always") as bar:
-            result = search(train, problem, workers=args.workers, scheduler=args.scheduler, progress=bar)
+            result = search(train, problem, workers=args.workers, scheduler=args.scheduler, progress=bar,
+                            deny=deny)
     except SearchError as exc:   # found while the designs were analysed (an objective's measure)
         sys.stderr.write(render_all(diagnostics + exc.diagnostics, colour))
         return EXIT_ERRORS
@@ -223,6 +238,14 @@ def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic],
             result.notes.append(f"{args.write} also holds {len(stale)} design file(s) of an earlier "
                                 f"run, not this search's: {', '.join(stale[:5])}"
                                 + (", ..." if len(stale) > 5 else ""))
+    status = EXIT_OK
+    if deny is not None and result.denied and not result.designs and not result.interrupted:
+        best = values_text(result.best_denied, problem) if result.best_denied else ""
+        dropped = none_survive(train, result, deny, best)   # every solution had a denied warning
+        shown = shown + [dropped]
+        status = EXIT_ERRORS
+        if fmt != "json":
+            sys.stderr.write(render_all([dropped], colour))
     data = to_json(result, problem, report_path(display_name(str(args.file))), shown, written)
     if fmt == "json":
         sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
@@ -240,7 +263,7 @@ def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic],
                 "cannot-write-report", f"cannot write the results to `{output}`: {exc.strerror or exc}",
                 None, help="choose a writable path for -o")], colour))
             return EXIT_USAGE
-    return EXIT_OK
+    return status
 
 
 def _overwrites_input(args: argparse.Namespace, output: str | None, train: str) -> Diagnostic | None:

@@ -64,7 +64,8 @@ def to_json(result: SearchResult, problem: Problem, file: str, diagnostics: list
         params = {n: _display(v, units[n])[0] for n, v in design.params.items()}
         objectives = {text: _exact(value, o.unit) for (text, _, value), o in zip(design.objectives, problem.objectives)}
         entry: dict[str, Any] = {"params": params, "objectives": objectives, "ratios": design.ratios,
-                                 "front": design.front, "index": design.index}
+                                 "front": design.front, "index": design.index,
+                                 "warnings": [d.to_json() for d in design.warnings]}
         if written and number < len(written):
             entry["file"] = written[number]
         candidates.append(entry)
@@ -72,7 +73,9 @@ def to_json(result: SearchResult, problem: Problem, file: str, diagnostics: list
         "gearlang": __version__, "json_version": 1, "file": file, "train": result.train,
         "space": {"size": result.size, "evaluated": result.evaluated, "pruned": result.pruned,
                   "rejected": result.rejected, "solutions": result.found,
-                  "failed_analysis": result.failed_analysis},
+                  "failed_analysis": result.failed_analysis, "denied": result.denied},
+        "deny": {"asked": list(result.deny.asked) if result.deny else [],
+                 "dropped": result.denied, "codes": dict(result.denied_codes)},
         "params": [{"name": a.name, "size": a.size, "unit": _display(Fraction(1), a.domain.unit)[1]}
                    for a in problem.space.axes],
         "objectives": [{"text": o.text, "sense": o.sense,
@@ -98,12 +101,13 @@ def to_csv(result: SearchResult, problem: Problem) -> str:
     # an objective that reads as a param's name (`minimize Nr`) gets its sense, so that
     # every column has a name of its own
     objectives = [f"{o.sense} {o.text}" if o.text in names else o.text for o in problem.objectives]
-    writer.writerow(["rank", "front"] + names + objectives + ratio_names)
+    writer.writerow(["rank", "front"] + names + objectives + ratio_names + ["warnings"])
     for number, design in enumerate(result.designs, 1):
         row: list[Any] = [number, design.front]
         row += [_display(design.params[n], units[n])[0] for n in names]
         row += [_shown_exact(v, o.unit) for (_, _, v), o in zip(design.objectives, problem.objectives)]
         row += [r["g"] for r in design.ratios]
+        row.append(" ".join(dict.fromkeys(d.code for d in design.warnings)))   # each code once
         writer.writerow(row)
     return out.getvalue()
 
@@ -124,8 +128,15 @@ def text_table(result: SearchResult, problem: Problem) -> str:
         lines.append(f"{result.failed_analysis} of the best exact solution{'' if one else 's'} "
                      f"{'was' if one else 'were'} refused by the full analysis (pair geometry, a check "
                      "with no closed form)")
+    if result.denied:
+        one = result.denied == 1
+        assert result.deny is not None   # only --deny drops a design the analysis passed
+        lines.append(f"{result.denied} of the best exact solution{'' if one else 's'} "
+                     f"{'was' if one else 'were'} dropped for a warning denied by {result.deny.flag()}: "
+                     + ", ".join(f"{c} ({n})" for c, n in result.denied_codes.items()))
     if not result.designs:
         lines.append("no design verified before the interrupt" if result.stopped_verifying else
+                     "no design is free of the denied warnings" if result.denied else
                      "no design meets every requirement")
         return "\n".join(lines + [f"note: {n}" for n in result.notes]) + "\n"
     names = [a.name for a in problem.space.axes]
@@ -133,7 +144,7 @@ def text_table(result: SearchResult, problem: Problem) -> str:
     header = ["#"] + names + [o.text for o in problem.objectives] + (["front"] if len(problem.objectives) > 1 else [])
     rows = [header]
     for number, design in enumerate(result.designs, 1):
-        row = [str(number)] + [_value_text(design.params[n], units[n]) for n in names]
+        row = [str(number)] + [value_text(design.params[n], units[n]) for n in names]
         row += [_objective_text(v, o.unit) for (_, _, v), o in zip(design.objectives, problem.objectives)]
         if len(problem.objectives) > 1:
             row.append(str(design.front))
@@ -141,14 +152,34 @@ def text_table(result: SearchResult, problem: Problem) -> str:
     widths = [max(len(r[i]) for r in rows) for i in range(len(header))]
     for row in rows:
         lines.append("  ".join(cell.rjust(w) for cell, w in zip(row, widths)).rstrip())
+    warned = [(number, _codes(d)) for number, d in enumerate(result.designs, 1) if d.warnings]
+    if warned:
+        lines.append("warnings of the full analysis (--format json gives each whole; --deny warnings "
+                     "or --deny CODE drops such designs):")
+        lines += [f"  #{number}: {', '.join(codes)}" for number, codes in warned]
     lines += [f"note: {n}" for n in result.notes]
     lines.append(f"{len(result.designs)} design{'' if len(result.designs) == 1 else 's'} kept, each "
-                 f"re-verified by the full analysis "
+                 f"re-verified by the full analysis"
+                 + (f", none with a warning denied by {result.deny.flag()}" if result.deny else "") + " "
                  f"({result.seconds:.2f} s, {result.workers} worker{'s' if result.workers != 1 else ''})")
     return "\n".join(lines) + "\n"
 
 
-def _value_text(value: Fraction, unit: str) -> str:
+def values_text(design: Design, problem: Problem) -> str:
+    """A design's searched values as the table shows them: `Ns = 12, m = 1.5mm`."""
+    units = {a.name: a.domain.unit for a in problem.space.axes}
+    return ", ".join(f"{n} = {value_text(v, units[n])}" for n, v in design.params.items())
+
+
+def _codes(design: Design) -> list[str]:
+    """A design's warning codes, each once, in the analysis' order; `xN` when given N times."""
+    counts: dict[str, int] = {}
+    for d in design.warnings:
+        counts[d.code] = counts.get(d.code, 0) + 1
+    return [c if n == 1 else f"{c} x{n}" for c, n in counts.items()]
+
+
+def value_text(value: Fraction, unit: str) -> str:
     shown, suffix = _display(value, unit)
     return f"{shown:g}{suffix}" if isinstance(shown, float) else f"{shown}{suffix}"
 

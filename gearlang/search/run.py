@@ -21,11 +21,12 @@ from typing import Any, Callable
 import sympy
 
 from gearlang.analysis import requirements as req
-from gearlang.analysis.api import analyze_train, run_hooks
-from gearlang.diagnostics import Severity, error
+from gearlang.analysis.api import analyze_train, at_the_call, run_hooks
+from gearlang.diagnostics import Diagnostic, Severity, error
 from gearlang.exact import as_expr
 from gearlang.model import Train
 from gearlang.search.compile import Problem, SearchError
+from gearlang.search.deny import Deny
 from gearlang.search.engine import Candidate, ChunkResult, evaluate_chunk, kernels, rank, trim
 
 Progress = Callable[[int, int, "Candidate | None", "Problem"], None]
@@ -40,6 +41,7 @@ class Design:
     ratios: list[dict[str, Any]]
     front: int
     index: int
+    warnings: tuple[Diagnostic, ...] = ()   # the full analysis' own, each with its place
 
 
 @dataclass
@@ -60,6 +62,10 @@ class SearchResult:
     notes: list[str] = field(default_factory=list)
     cpu: dict[int, float] = field(default_factory=dict)   # chunk CPU seconds by process id
     measured: int = 0         # solutions whose objectives the analysis measured (no closed form)
+    deny: Deny | None = None  # `--deny warnings` / `--deny CODE`
+    denied: int = 0           # solutions the full analysis passed, dropped for a denied warning
+    denied_codes: dict[str, int] = field(default_factory=dict)   # code: dropped designs that have it
+    best_denied: Design | None = None   # the best of them (what `designs-denied` shows)
 
 
 def bind(train: Train, problem: Problem, values: tuple[Fraction, ...]) -> Train:
@@ -83,6 +89,7 @@ def verify(train: Train, problem: Problem, candidate: Candidate, front: int) -> 
         return None
     if any(r.satisfied is not True for r in analysis.requirements):
         return None
+    warnings = tuple(at_the_call(bound, [d for d in analysis.diagnostics if d.severity is Severity.WARNING]))
     objectives = []
     for objective in bound.search.objectives if bound.search else ():
         try:
@@ -99,7 +106,7 @@ def verify(train: Train, problem: Problem, candidate: Candidate, front: int) -> 
         if ratio not in ratios:
             ratios.append(ratio)
     return Design({a.name: v for a, v in zip(problem.space.axes, candidate.values)}, objectives,
-                  ratios, front, candidate.index)
+                  ratios, front, candidate.index, warnings)
 
 
 def _measured(train: Train, problem: Problem, candidate: Candidate) -> Candidate:
@@ -184,13 +191,16 @@ def local_cluster(workers: int) -> Any:
 
 
 def search(train: Train, problem: Problem, *, workers: int | None = None, scheduler: str | None = None,
-           client: Any = None, keep_all: bool = False, progress: Progress | None = None) -> SearchResult:
+           client: Any = None, keep_all: bool = False, progress: Progress | None = None,
+           deny: Deny | None = None) -> SearchResult:
     """Every chunk, merged; the best `problem.keep` verified by the full analysis. The
     chunks keep only the candidates that can be among the best; where the full analysis
-    refuses some of them (a check or requirement the kernels cannot model), the sweep runs
-    again keeping more, until `keep` designs pass or every solution has been analysed."""
+    refuses some of them (a check or requirement the kernels cannot model) or `deny`
+    drops them (a warning of theirs), the sweep runs again keeping more, until `keep`
+    designs pass or every solution has been analysed. The full analysis runs here, in
+    this process, whatever the scheduler of the sweep."""
     started = time.perf_counter()
-    result = SearchResult(problem.train, problem.space.size)
+    result = SearchResult(problem.train, problem.space.size, deny=deny)
     objectives = len(problem.objectives)
     verdicts: dict[int, Design | None] = {}   # a candidate's full analysis, by index, across sweeps
     own = None
@@ -222,8 +232,10 @@ def search(train: Train, problem: Problem, *, workers: int | None = None, schedu
                 break
             asked = dataclasses.replace(asked, keep=2 * asked.keep + failed)
         if sweeps > 1:
-            result.notes.append(f"the full analysis refused {result.failed_analysis} of the best solutions: "
-                                f"the sweep ran {sweeps} times, keeping up to {asked.keep} candidates")
+            why = [f"the full analysis refused {result.failed_analysis}"] if result.failed_analysis else []
+            why += [f"{deny.flag()} dropped {result.denied}"] if deny is not None and result.denied else []
+            result.notes.append(f"{' and '.join(why)} of the best solutions: the sweep ran {sweeps} "
+                                f"times, keeping up to {asked.keep} candidates")
     finally:
         if own is not None:
             cluster = getattr(own, "cluster", None)
@@ -289,19 +301,28 @@ def _sweep(train: Train, problem: Problem, result: SearchResult, keep_all: bool,
 def _verify_best(train: Train, problem: Problem, kept: list[Candidate], result: SearchResult,
                  keep_all: bool, verdicts: dict[int, Design | None]) -> tuple[int, int]:
     """The full analysis of the kept candidates, best first, until `problem.keep` pass
-    (each candidate analysed once over every sweep); returns (how many it refused, the
-    1-based place of the last one it looked at)."""
+    (each candidate analysed once over every sweep); returns (how many it refused or
+    `--deny` dropped, the 1-based place of the last one it looked at)."""
     ordered = rank(kept, len(problem.objectives))
     if keep_all:
         result.solutions = [c for _, c in ordered]
     result.designs, failed, place = [], 0, 0
+    result.denied, result.denied_codes, result.best_denied = 0, {}, None
+    deny = result.deny
     try:
         for place, (front, candidate) in enumerate(ordered, 1):
             if candidate.index not in verdicts:
                 verdicts[candidate.index] = verify(train, problem, candidate, front)
             design = verdicts[candidate.index]
+            denied = deny.denied(design.warnings) if deny is not None and design is not None else []
             if design is None:
                 failed += 1
+            elif denied:
+                result.denied += 1
+                for code in denied:
+                    result.denied_codes[code] = result.denied_codes.get(code, 0) + 1
+                if result.best_denied is None:
+                    result.best_denied = dataclasses.replace(design, front=front)
             else:
                 result.designs.append(dataclasses.replace(design, front=front))
             if len(result.designs) >= problem.keep:
@@ -311,7 +332,7 @@ def _verify_best(train: Train, problem: Problem, kept: list[Candidate], result: 
         result.notes.append(f"interrupted while re-verifying the designs: {len(result.designs)} "
                             f"verified before Ctrl-C, the other solutions not analysed")
     result.failed_analysis = failed
-    return failed, place
+    return failed + result.denied, place
 
 
 def refused(scheduler: str) -> None:
