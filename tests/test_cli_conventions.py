@@ -216,6 +216,7 @@ def _misuses(spec: str, empty: str) -> list[list[str]]:
         ["codegen", spec, "-o", "x.py", "--train", "nope"],
         ["search", spec, "-o", "-"], ["search", spec, "-o", "r.txt"], ["search", spec, "--keep", "0"],
         ["search", spec, "--workers", "two"], ["search", spec, "--workers", "2", "--scheduler", "x"],
+        ["search", spec, "--deny", "undercutt"], ["search", spec, "--deny", "errors"],
         ["states", spec, "--format", "csv"], ["states", spec, "--train", "nope"],
         ["analyze", spec, "--train", "nope"], ["analyze", spec, "--train", "nope", "--format", "json"],
         ["search", spec, "--train", "nope"], ["dump", spec, "--format", "json"],

@@ -133,4 +133,3 @@ def none_survive(train: Any, result: Any, deny: Deny, best_values: str) -> Diagn
         notes=tuple(notes),
         help=f"leave out {deny.flag()} to see these designs with their warnings, deny fewer codes, "
              "or widen the searched domains so that some design has none")
-
