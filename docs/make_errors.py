@@ -24,7 +24,9 @@ Exit status: 0 when a file compiled (warnings allowed), 1 when it has errors (a 
 that is missing or unreadable too), 2 for a misuse of the command itself (bad options or
 option values, an output path that cannot be written, a closed standard input), 3 for a
 bug in gearlang (`internal-error`). `gearlang check` reports every diagnostic `gearlang analyze`
-would; `gearlang check --deny warnings` exits 1 on warnings too (for CI).
+would; `gearlang check --deny warnings` exits 1 on warnings too (for CI), and
+`gearlang search --deny warnings` drops the designs whose full analysis warns
+(`designs-denied` when none is left).
 
 - [Front end](#front-end): syntax, names, units, imports, components, tooth data
 """.rstrip()

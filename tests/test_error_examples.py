@@ -22,10 +22,11 @@ ROOT = Path(__file__).resolve().parent.parent
 WHOLE_FILE = re.compile(r"^(train|param|import|component|tooth_system|series|//)\b")
 FIRST_LINE = re.compile(r"^(error|warning|note)\[([a-z0-9-]+)\]: .*$", re.M)
 BY_COMMAND = {"search": {"nothing-to-search", "objective-unavailable", "param-without-domain",
-                         "search-too-large"},
+                         "search-too-large", "designs-denied"},
               "states": {"no-shift-elements"}}
 """Codes another command makes; the rest are `check`'s, and `cad-*` are `codegen`'s."""
-OPTIONS = {"cad-too-large": ["--limit", "cad_faces=100"], "cad-pose-outside-travel": ["--at", "100deg"]}
+OPTIONS = {"cad-too-large": ["--limit", "cad_faces=100"], "cad-pose-outside-travel": ["--at", "100deg"],
+           "designs-denied": ["--deny", "warnings"]}
 """The options a section's text says its example runs with."""
 NOT_RUN = {"symbolic-timeout": "its example runs out of 0.05 s of CPU: a clock, which no test reads "
                                "(tests/test_symbolic_limit.py drives the budget by a counter)",

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -45,6 +46,7 @@ train pair {{
 }}
 """
 SEARCH_LINE = 13   # `search { ... }` in PAIR
+ROOT = Path(__file__).resolve().parent.parent
 
 ALPHA = math.radians(20)
 H_FFP = 1.25 - 0.38 * (1 - math.sin(ALPHA))   # where the rack's straight flank ends, in modules
@@ -231,6 +233,8 @@ def test_the_codes_deny_takes_are_the_analysis_warnings() -> None:
             "face-width-range", "unconnected-body", "coaxial"} <= codes
     assert not any(c.startswith("cad-") for c in codes)
     assert "internal-interference" not in codes and catalogue()["internal-interference"] == {"error"}
+    documented = re.findall(r"^#+ `([a-z0-9-]+)`\n\nwarning", (ROOT / "docs" / "errors.md").read_text(encoding="utf-8"), re.M)
+    assert codes <= set(documented) | {"coaxial", "center-distance-inconsistent"}   # those two: errors first
 
 
 @pytest.fixture(scope="module")

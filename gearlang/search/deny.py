@@ -4,8 +4,8 @@ The full analysis of each kept candidate (run.verify) decides what is reported; 
 `--deny`, a candidate whose analysis gives a denied warning (any warning for `warnings`,
 else one of the codes named) is dropped like one the analysis refuses, and the search
 goes on to the next candidates, so that `keep` designs are still returned where they
-exist. The codes `--deny` takes are the warnings `gearlang check` can give: every
-`warning("code", ...)` of gearlang's own analysis and front end (the sources are the
+exist. The codes `--deny` takes are the warnings `gearlang check` can give: each code a
+`warning(...)` call of gearlang's own analysis and front end makes (the sources are the
 catalogue, as tests/test_error_docs.py reads them; CAD's warnings come from no analysis).
 """
 
@@ -125,6 +125,8 @@ def none_survive(train: Any, result: Any, deny: Deny, best_values: str) -> Diagn
         notes.append(f"the best of them, {best_values}, has: " + "; ".join(
             f"{d.code} at {d.span.file}:{d.span.line}:{d.span.column} ({d.message})" if d.span else
             f"{d.code} ({d.message})" for d in best.warnings if deny.denied([d])))
+        notes += [f"the analysis' help for its {d.code}: {d.help}" for d in best.warnings
+                  if deny.denied([d]) and d.help]
     return error(
         "designs-denied",
         f"the {'one solution' if one else f'{result.denied} solutions'} that pass{'es' if one else ''} "
