@@ -17,7 +17,7 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from gearlang.atomic import write_text
 
@@ -26,6 +26,9 @@ from gearlang.commands.common import (EXIT_ERRORS, EXIT_INTERNAL, EXIT_OK, EXIT_
                                       stdin_text, use_colour)
 from gearlang.commands.outputs import clash, file_problem, folder_problem
 from gearlang.diagnostics import Diagnostic, Severity, did_you_mean, error
+
+if TYPE_CHECKING:   # a type only: the search package loads when the command runs
+    from gearlang.search.deny import Deny
 
 
 def add_arguments(sub: Any, add_common: Any) -> None:
@@ -172,7 +175,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _search(args: argparse.Namespace, train: Any, diagnostics: list[Diagnostic], fmt: str,
-            output: str | None, colour: bool, deny: Any = None) -> int:
+            output: str | None, colour: bool, deny: "Deny | None" = None) -> int:
     from gearlang.diagnostics.render import render_all
     from gearlang.search.compile import SearchError, compile_problem
     from gearlang.search.deny import none_survive, spec_denied
