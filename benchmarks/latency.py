@@ -13,6 +13,10 @@ installed gearlang has them (PYTHONDONTWRITEBYTECODE is removed for the children
 
     python benchmarks/latency.py               # 5 repeats
     python benchmarks/latency.py --repeat 9
+    python benchmarks/latency.py --baseline /tmp/old   # and an older tree's gearlang, in turn
+
+`--baseline DIR` times each gearlang command a second time from another checkout (DIR on
+PYTHONPATH, run in DIR), in the same rounds, for before/after figures under one load.
 """
 
 from __future__ import annotations
@@ -41,17 +45,17 @@ COMMANDS: list[tuple[str, list[str], float | None]] = [
 FLOOR = "import sympy (floor)"
 
 
-def environment() -> dict[str, str]:
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+def environment(root: Path = ROOT) -> dict[str, str]:
+    env = {**os.environ, "PYTHONPATH": str(root)}
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     env.pop("GEARLANG_NO_CACHE", None)
     return env
 
 
-def run_once(argv: list[str], env: dict[str, str]) -> float:
+def run_once(argv: list[str], env: dict[str, str], cwd: Path = ROOT) -> float:
     """Wall seconds of one process, from spawn to exit (its output is discarded)."""
     start = time.perf_counter()
-    done = subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
+    done = subprocess.run(argv, cwd=cwd, env=env, stdout=subprocess.DEVNULL,
                           stderr=subprocess.PIPE, text=True)
     seconds = time.perf_counter() - start
     if done.returncode not in (0, 1):   # 1: the spec has errors (check says so); else a failure
@@ -67,23 +71,28 @@ def load() -> str:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--baseline", type=Path, help="another checkout, timed in the same rounds")
     args = parser.parse_args(argv)
-    env = environment()
+    runs = [(label, command, target, ROOT, environment()) for label, command, target in COMMANDS]
+    if args.baseline is not None:
+        base = args.baseline.resolve()
+        runs += [(f"{label} [{base.name}]", command, target, base, environment(base))
+                 for label, command, target in COMMANDS if target is not None]
     import sympy
 
     print(f"Python {platform.python_version()}, sympy {sympy.__version__}, {platform.machine()}")
     print(f"load before: {load()}")
-    for _, command, _ in COMMANDS:   # warm-up: bytecode and the parser's tables
-        run_once(command, env)
-    times: dict[str, list[float]] = {label: [] for label, _, _ in COMMANDS}
+    for _, command, _, cwd, env in runs:   # warm-up: bytecode and the parser's tables
+        run_once(command, env, cwd)
+    times: dict[str, list[float]] = {label: [] for label, *_ in runs}
     for _ in range(args.repeat):
-        for label, command, _ in COMMANDS:
-            times[label].append(run_once(command, env))
+        for label, command, _, cwd, env in runs:
+            times[label].append(run_once(command, env, cwd))
     after = load()
     floor = statistics.median(times[FLOOR])
     print(f"\n| command | median s (of {args.repeat}) | min s | / floor | target |")
     print("|---|---:|---:|---:|---:|")
-    for label, _, target in COMMANDS:
+    for label, _, target, _, _ in runs:
         median = statistics.median(times[label])
         mark = "" if target is None else f"<= {target:g}x " + ("met" if median / floor <= target else "NOT met")
         print(f"| {label} | {median:.3f} | {min(times[label]):.3f} | {median / floor:.2f}x | {mark} |")
