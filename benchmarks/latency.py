@@ -1,8 +1,9 @@
 """Cold-start latency of gearlang's commands beside the sympy import floor, in one run.
 
 Each command is a whole new process, as a user or CI runs it: `python -c pass`, the floor
-`python -c "import sympy"` (what any sympy program pays), `gearlang check` of the seed
-planetary and of the eight-speed automatic (examples/zf_8hp.gear), and `gearlang analyze
+`python -c "import sympy"` (what any sympy program pays), the same import with gearlang's
+collector settings (gearlang.cli.run: how much of a ratio is the collector), `gearlang
+check` of the seed planetary and of the eight-speed automatic (examples/zf_8hp.gear), and `gearlang analyze
 --format json` of the automatic. The commands take turns within every repeat, so load on
 the machine falls on all of them alike; each is timed --repeat times and its median shown
 with its ratio to the floor's median (ratios are fairer than seconds on a shared machine).
@@ -37,6 +38,8 @@ PY = sys.executable
 COMMANDS: list[tuple[str, list[str], float | None]] = [
     ("python -c pass", [PY, "-c", "pass"], None),
     ("import sympy (floor)", [PY, "-c", "import sympy"], None),
+    ("import sympy, gearlang's gc settings", [PY, "-c", "import gc; gc.set_threshold(10000, 10, 10); "
+                                            "import sympy; gc.freeze()"], None),
     ("check seed/planetary", [PY, "-m", "gearlang", "check", "examples/seed/planetary.gear"], 1.15),
     ("check zf_8hp", [PY, "-m", "gearlang", "check", "examples/zf_8hp.gear"], 1.3),
     ("analyze zf_8hp --format json",

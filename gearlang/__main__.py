@@ -1,5 +1,5 @@
 """`python -m gearlang ...`: the same as the `gearlang` command (handy in a checkout)."""
 
-from gearlang.cli import main
+from gearlang.cli import run
 
-raise SystemExit(main())
+raise SystemExit(run())

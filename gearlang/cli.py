@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import gc
 import os
 import sys
 from pathlib import Path
@@ -189,6 +190,25 @@ def build_parser() -> argparse.ArgumentParser:
     lsp_command.add_arguments(sub, _add_common)
     parser.commands = dict(sub.choices)
     return parser
+
+
+YOUNG_GENERATION = 10_000
+"""Allocations between the garbage collector's young-generation passes in a `gearlang`
+process (Python's default is 700): importing sympy alone makes some 10^6 objects that
+every older pass walks again. With it, and no final collection, a cold `check` or
+`analyze` spends about a fifth less time (benchmarks/README.md, latency)."""
+
+
+def run() -> int:
+    """The `gearlang` command as a process (the console script, `python -m gearlang`): main()
+    with the collector tuned for a short run and no collection at exit (gc.freeze: the
+    objects left are the interpreter's to drop). Library and in-process callers keep
+    Python's own settings: they call main()."""
+    gc.set_threshold(YOUNG_GENERATION, 10, 10)
+    try:
+        return main()
+    finally:
+        gc.freeze()
 
 
 def main(argv: Sequence[str] | None = None) -> int:

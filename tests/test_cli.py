@@ -184,3 +184,37 @@ def test_check_reports_a_bug_of_ours_as_internal_error(monkeypatch: pytest.Monke
     assert main(["check", str(PLANETARY), "--color", "never"]) == 3
     err = capsys.readouterr().err
     assert "error[internal-error]" in err and "Traceback" not in err
+
+
+def test_the_command_process_tunes_the_collector_and_library_callers_keep_pythons(monkeypatch) -> None:
+    """`gearlang` and `python -m gearlang` run cli.run: a larger young generation for the
+    short process and no collection at exit (gc.freeze); main() itself leaves gc alone."""
+    import gc
+    import tomllib
+    from pathlib import Path
+
+    from gearlang import cli
+
+    root = Path(__file__).resolve().parent.parent
+    scripts = tomllib.loads((root / "pyproject.toml").read_text())["project"]["scripts"]
+    assert scripts["gearlang"] == "gearlang.cli:run"
+    assert "SystemExit(run())" in (root / "gearlang" / "__main__.py").read_text()
+    calls: list[object] = []
+    monkeypatch.setattr(gc, "set_threshold", lambda *t: calls.append(("threshold", t)))
+    monkeypatch.setattr(gc, "freeze", lambda: calls.append("freeze"))
+    monkeypatch.setattr(cli, "main", lambda argv=None: calls.append("main") or 1)
+    assert cli.run() == 1
+    assert calls == [("threshold", (cli.YOUNG_GENERATION, 10, 10)), "main", "freeze"]
+
+    def failing(argv=None):
+        raise SystemExit(2)
+
+    calls.clear()
+    monkeypatch.setattr(cli, "main", failing)
+    with pytest.raises(SystemExit):
+        cli.run()
+    assert calls[-1] == "freeze"   # also when the arguments were refused
+    monkeypatch.undo()
+    before = gc.get_threshold()
+    assert main(["fmt", "--check", str(root / "examples" / "reducer.gear")]) == 0
+    assert gc.get_threshold() == before   # an in-process caller keeps its own settings
